@@ -4,7 +4,11 @@
 // `cloudrp slice` reports), plus the validity of every layer's contours.
 // The cloud is put in build coordinates as the slicer does: the build direction (default
 // +z) rotated to +z, the platform at the lowest point.
-// Exit: 0 every point within ε and every contour valid; 3 measured, but not so; 1 bad
+// Both halves of the tolerance are measured: scan → part (every cloud point within ε of
+// the part's surface, err_3d) and part → scan (every point of the part's surface — walls
+// over each slab's full height, the caps between layers, platform and top — within ε of
+// the scanned surface, part_err; slicer/error/part_surface_error.h).
+// Exit: 0 both halves within ε and every contour valid; 3 measured, but not so; 1 bad
 // input; 2 usage. The `stray` column is how far each layer's contours run from the
 // slab's points (within ε/2 above and below): about ε or less for contours that follow
 // the cloud; more where a contour closes a gap in the scan.
@@ -20,6 +24,8 @@
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
 #include "slicer/error/contour_stray.h"
+#include "slicer/error/part_surface_error.h"
+#include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/layers/read_cli.h"
@@ -46,6 +52,8 @@ int run_check(const CheckOptions& o) {
   sp.reach_mm = 0.5 * o.tol;
   sp.sample_mm = 0.25 * o.tol;
   const std::vector<double> stray = contour_stray(stack, pts, sp);
+  const ScanSurface scan(pts);
+  const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
 
   nlohmann::json invalid = nlohmann::json::array();
   for (std::size_t k = 0; k < stack.size(); ++k) {
@@ -54,33 +62,43 @@ int run_check(const CheckOptions& o) {
     for (const std::string& problem : contour_problems(paths, 5))
       invalid.push_back({{"layer", k}, {"problem", problem}});
   }
-  const bool ok = err.over_tol == 0 && invalid.empty();
+  const bool part_ok = part.total.worst <= o.tol;
+  const bool ok = err.over_tol == 0 && part_ok && invalid.empty();
 
   if (o.json) {
     nlohmann::json j;
     j["model"] = o.model;
     j["cloud"] = o.cloud;
-    j["layers"] = layer_table_json(stack, err, &stray);
-    j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray);
+    j["layers"] = layer_table_json(stack, err, &stray, &part);
+    j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray, &part);
     j["invalid_contours"] = invalid;
     j["ok"] = ok;
     std::puts(j.dump(1).c_str());
   } else {
-    fmt::print("{:>5} {:>10} {:>10} {:>9} {:>5} {:>8} {:>8} {:>9} {:>9} {:>9}\n", "layer", "z_bottom",
-               "z_top", "thick", "loops", "verts", "points", "err_3d", "err_2d", "stray");
+    fmt::print("{:>5} {:>10} {:>10} {:>9} {:>5} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>7}  {}\n", "layer",
+               "z_bottom", "z_top", "thick", "loops", "verts", "points", "err_3d", "err_2d", "stray",
+               "part_err", "over%", "worst part point (x y z)");
     for (std::size_t k = 0; k < stack.size(); ++k) {
       std::size_t v = 0;
       for (const Contour& c : stack.layers[k].contours) v += c.points.size();
       const LayerShapeError& e = err.layers[k];
-      fmt::print("{:>5} {:>10.4f} {:>10.4f} {:>9.4f} {:>5} {:>8} {:>8} {:>9.4f} {:>9.4f} {:>9.4f}{}\n", k,
+      const SurfacePatchError pe = part.layers[k].all();
+      const std::string where = pe.samples ? fmt::format("{:.3f} {:.3f} {:.3f}", pe.where.x(), pe.where.y(), pe.where.z()) : "-";
+      fmt::print("{:>5} {:>10.4f} {:>10.4f} {:>9.4f} {:>5} {:>8} {:>8} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>7.2f}  {}{}\n", k,
                  stack.z_bottom(k), stack.layers[k].z_top, stack.thickness(k),
-                 stack.layers[k].contours.size(), v, e.points, e.err_3d, e.err_2d, stray[k],
-                 e.err_3d > o.tol ? "  > tol" : "");
+                 stack.layers[k].contours.size(), v, e.points, e.err_3d, e.err_2d, stray[k], pe.worst,
+                 pe.area > 0 ? 100.0 * pe.area_over / pe.area : 0.0, where,
+                 e.err_3d > o.tol || pe.worst > o.tol ? "  > tol" : "");
     }
     fmt::print("{} layers; {} points ({} outside the stack's z range); max error {:.4f} mm (3D), "
                "{:.4f} mm (2D); {} points beyond {} mm; {} contour problems\n",
                stack.size(), err.points, err.outside, err.max_3d, err.max_2d, err.over_tol, o.tol,
                invalid.size());
+    fmt::print("part -> scan: worst {:.4f} mm (layer {}, at {:.3f} {:.3f} {:.3f}); {:.2f}% of the part's "
+               "surface ({:.2f} mm²) beyond {} mm, in {} layers\n",
+               part.total.worst, part.worst_layer, part.total.where.x(), part.total.where.y(),
+               part.total.where.z(), part.total.area > 0 ? 100.0 * part.total.area_over / part.total.area : 0.0,
+               part.total.area_over, o.tol, part.layers_over);
     for (const auto& p : invalid)
       fmt::print("  layer {}: {}\n", p["layer"].get<std::size_t>(), p["problem"].get<std::string>());
   }

@@ -28,6 +28,8 @@
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
 #include "slicer/error/contour_stray.h"
+#include "slicer/error/part_surface_error.h"
+#include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
 #include "slicer/io/atomic_file.h"
 #include "slicer/layers/read_cli.h"
@@ -121,6 +123,8 @@ int run_slice(const SliceOptions& o) {
   sp.reach_mm = 0.5 * o.tol;
   sp.sample_mm = 0.25 * o.tol;
   const std::vector<double> stray = contour_stray(stack, r.build_points, sp);
+  const ScanSurface scan(r.build_points);
+  const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
   const double measure_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -162,13 +166,13 @@ int run_slice(const SliceOptions& o) {
     const Eigen::Matrix3d& R = r.frame.rotation;
     j["frame"] = {{"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
                   {"z_shift", r.frame.z_shift}};
-    nlohmann::json layers = layer_table_json(stack, err, &stray);
+    nlohmann::json layers = layer_table_json(stack, err, &stray, &part);
     for (std::size_t k = 0; k < layers.size() && k < r.rough_thickness.size(); ++k) {
       layers[k]["rough_thickness"] = r.rough_thickness[k];
       layers[k]["candidates"] = r.candidates[k];
     }
     j["layers"] = std::move(layers);
-    j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray);
+    j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray, &part);
     j["unheld_layers"] = r.unheld_layers;
     j["ansas_fallback_layers"] = r.ansas_fallback_layers;
     j["times_s"] = {{"load", load_s},          {"frame", r.times.frame_s},
@@ -181,17 +185,26 @@ int run_slice(const SliceOptions& o) {
   std::size_t vertices = 0;
   for (const Layer& l : stack.layers)
     for (const Contour& c : l.contours) vertices += c.points.size();
-  fmt::print("{}: {} layers, {} vertices, height {:.4f} mm; max error {:.4f} mm (3D), {:.4f} mm (2D); "
-             "tol {} mm; {:.2f} s\n",
-             o.out, stack.size(), vertices, stack.height(), err.max_3d, err.max_2d, o.tol, total_s);
+  fmt::print("{}: {} layers, {} vertices, height {:.4f} mm; scan -> part {:.4f} mm, part -> scan "
+             "{:.4f} mm (tol {} mm); {:.2f} s\n",
+             o.out, stack.size(), vertices, stack.height(), err.max_3d, part.total.worst, o.tol, total_s);
+  int rc = 0;
   if (err.over_tol > 0) {
     fmt::print(stderr,
-               "cloudrp slice: warning: {} of {} points lie beyond {} mm of the layered model "
+               "cloudrp slice: warning: {} of {} points lie beyond {} mm of the part "
                "(worst {:.4f} mm); see the report's per-layer err_3d\n",
                err.over_tol, err.points, o.tol, err.max_3d);
-    return 3;
+    rc = 3;
   }
-  return 0;
+  if (part.total.worst > o.tol) {
+    fmt::print(stderr,
+               "cloudrp slice: warning: {:.2f}% of the part's surface lies beyond {} mm of the scan "
+               "(worst {:.4f} mm, layer {}); see the report's per-layer part_err\n",
+               part.total.area > 0 ? 100.0 * part.total.area_over / part.total.area : 0.0, o.tol,
+               part.total.worst, part.worst_layer);
+    rc = 3;
+  }
+  return rc;
 }
 
 }  // namespace

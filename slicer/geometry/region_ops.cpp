@@ -1,5 +1,7 @@
 #include "slicer/geometry/region_ops.h"
 
+#include <cmath>
+
 #include <polyclipping/clipper.hpp>
 
 #include <algorithm>
@@ -53,6 +55,26 @@ Paths region_union(const Paths& a, const Paths& b) {
 Paths region_difference(const Paths& a, const Paths& b) {
   if (b.empty() || a.empty()) return a;
   return run(ClipperLib::ctDifference, a, b);
+}
+
+Paths drop_slivers(const Paths& region, double width_mm) {
+  Paths kept;
+  bool dropped = false;
+  for (const Path& p : region) {
+    double perimeter = 0.0;
+    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+      const Point2& a = p[i];
+      const Point2& b = p[(i + 1) % n];
+      perimeter += std::hypot(to_mm(b.x - a.x), to_mm(b.y - a.y));
+    }
+    const double width = perimeter > 0 ? 2.0 * std::fabs(signed_area_mm2(p)) / perimeter : 0.0;
+    if (width < width_mm) {
+      dropped = true;
+    } else {
+      kept.push_back(p);
+    }
+  }
+  return dropped ? region_union(kept, {}) : region;
 }
 
 Paths separate_touching(const Paths& region, double delta_mm) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "slicer/cloud/point_spacing.h"
+#include "slicer/error/scan_surface.h"
 #include "slicer/slicing/surface_slope.h"
 #include "slicer/slicing/thickness_search.h"
 #include "slicer/slicing/z_sorted_cloud.h"
@@ -68,6 +69,10 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.contour.tol = params.tol;
   tp.contour.sort_radius = params.sort_radius_factor * params.tol;
   tp.contour.cap_cell = 0.5 * params.tol;
+  // Part → scan: every candidate's own surface is judged against the scanned surface.
+  const ScanSurface scan(res.build_points);
+  tp.scan = &scan;
+  tp.sliver_width = 0.5 * params.tol;
 
   t0 = std::chrono::steady_clock::now();
   ThicknessSearch search(sorted, std::move(flat), tp, 0.0);

@@ -73,7 +73,8 @@ double ThicknessSearch::rough_thickness(double t_max) const {
 
 bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
                             std::vector<std::size_t>& pending, std::size_t& failed_at) const {
-  const IndexRange r = cloud_.range(z_, z_top, top);
+  // The top layer answers for every point above it too.
+  const IndexRange r = cloud_.range(z_, top ? std::max(z_top, cloud_.z_max()) : z_top, top);
   const LayeredSolid::Horizon h{solid_.size(), top};
   const double tol = p_.tol;
   // Strict (after a backtrack): only flat points may wait for the next layer's cap — a
@@ -119,45 +120,38 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
 
 CapDemands ThicknessSearch::cap_demands(const HalfSlabs& slab, bool top, double z_top,
                                         const LayeredSolid::ExtraLayer& walls) const {
-  // A cap on plane z holds a point within ε of it when exactly one of the two layers
-  // meeting there covers the point (A_{k-1} XOR A_k). For the flat points of this slab:
-  //  - near the bottom plane the XOR rule settles it: in this layer exactly when not in
-  //    the layer below. That holds whichever way the surface faces.
-  //  - near the top plane of the top layer: in (the top cap is A_k itself).
-  //  - near the top plane of another layer, when the surface clearly faces up (the point
-  //    lies deep — more than ε — inside the layer below, so the material is under it):
-  //    in, held by the cap on this layer's top (the next layer must leave it out: the
-  //    point becomes pending). Clearly facing down (deep outside the layer below): out,
-  //    the next layer takes it in. When the point is near both planes the top is used
-  //    only if nearer, so a layer over a gently rising surface keeps the part closer to
-  //    its top rather than leaving a gap in the solid.
+  // Where walls cannot do — a surface near-horizontal inside the slab — the flat points
+  // shape the region by the mid-plane rule: the layer's region is the part's cross-section
+  // at the slab's mid-height z_m. A flat point on a surface facing up (material below it)
+  // lies inside that cross-section when it is above z_m, outside when below; facing down,
+  // the other way round. Then the layer's wall stands where the surface crosses z_m, and
+  // the caps on its planes lie between the surface's heights on either side: within t/2
+  // of the scanned surface both ways (part → scan), and every flat point within t/2 of a
+  // cap (scan → part) — the cap of the plane on its side of z_m, where the neighbouring
+  // layer's region, by the same rule, differs.
+  // Facing: up where the point lies inside the layer below (material under it), down
+  // where it lies outside; on the first layer (nothing below: the platform touches the
+  // lowest point) down; on the top layer, whose top is the highest point, up.
   // Points the layer below left pending (within ε under this bottom plane, flat or not)
-  // and orphans near the bottom plane follow the XOR rule; orphans near the top plane of
-  // the top layer are in. Only points the wall region leaves farther than ε make
-  // demands: caps are shaped where walls cannot do.
+  // and orphans near the bottom plane follow the XOR rule at the bottom plane; orphans
+  // near the top plane of the top layer are in; of those, only points the wall region
+  // leaves farther than ε make demands.
   CapDemands d;
   const std::size_t k = solid_.size();  // this layer's index; the walls are its region
-  const double zb = z_, zt = z_top, tol = p_.cap_tol;
+  const double zb = z_, zt = z_top, zm = 0.5 * (zb + zt), tol = p_.cap_tol;
   auto in_below = [&](const Eigen::Vector2d& q) { return k > 0 && solid_.region(k - 1).contains(q); };
-  auto deep = [&](const Eigen::Vector2d& q) {
-    return k > 0 && solid_.region(k - 1).boundary_distance(q, tol) == RegionIndex::kInf;
-  };
   // With the wall region as this layer: a point it already holds needs nothing.
   const LayeredSolid::Horizon h{k, top};
   auto held = [&](std::size_t i) { return solid_.distance(cloud_.xyz(i), h, tol, &walls) <= tol; };
   auto put = [&](const Eigen::Vector2d& q, bool inside) { (inside ? d.inside : d.outside).push_back(q); };
+  // (A flat point demands its side wherever the wall region puts it on the other: being
+  // near some cap of the solid as it stands is not enough, as that cap may be a region
+  // the scanned surface is nowhere near.)
   for (std::size_t i : slab.flat) {
-    if (held(i)) continue;
     const Eigen::Vector2d q = cloud_.xy(i);
-    const double db = cloud_.z(i) - zb, dt = zt - cloud_.z(i);
-    const bool below = in_below(q);
-    if (top && dt <= tol && (dt <= db || db > tol)) {
-      put(q, true);
-    } else if (!top && dt <= tol && (dt <= db || db > tol) && deep(q)) {
-      put(q, below);  // up (deep inside below): in; down (deep outside): out
-    } else if (db <= tol) {
-      put(q, !below);
-    }
+    const bool up = top || in_below(q);
+    const bool inside = up == (cloud_.z(i) >= zm);
+    if (walls.region->contains(q) != inside) put(q, inside);
   }
   for (std::size_t i : slab.bottom_caps) {
     if (held(i)) continue;
@@ -175,13 +169,45 @@ CapDemands ThicknessSearch::cap_demands(const HalfSlabs& slab, bool top, double 
   return d;
 }
 
+Paths ThicknessSearch::fill_covered_holes(const Paths& region, double z_top, bool top) const {
+  // A hole of this layer's region that holds none of the slab's points and lies over
+  // material of the layer below is a surface passing above the slab (a dome, the pole of
+  // a sphere), not a hole: the flat points around it shaped a ring only because none lie
+  // inside. A real hole (a cup's interior, a torus's) is either empty below too or has
+  // the surface running through it.
+  Paths outers;
+  for (const Path& p : region)
+    if (!is_hole(p)) outers.push_back(p);
+  const Paths holes = region_difference(outers, region);
+  if (holes.empty()) return region;
+  const IndexRange r = cloud_.range(z_, z_top, top);
+  Paths fill;
+  for (const Path& h : holes) {
+    if (is_hole(h)) continue;  // an island inside a hole: leave it as it is
+    if (!region_difference({h}, regions_.back()).empty()) continue;
+    const RegionIndex hole({h});
+    bool empty = true;
+    // (points on its rim, within a raster cell of it, are the ring's own)
+    const double rim = 2.0 * p_.contour.cap_cell;
+    for (std::size_t i = r.begin; i < r.end && empty; ++i) {
+      const Eigen::Vector2d q = cloud_.xy(i);
+      empty = !hole.contains(q) || hole.boundary_distance(q, rim) <= rim;
+    }
+    if (empty) fill.push_back(h);
+  }
+  return fill.empty() ? region : region_union(region, fill);
+}
+
 ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) const {
   Candidate c;
   const double zmax = cloud_.z_max();
   double zt = snap_top(z_ + t, false);
   if (zt - z_ < p_.min_layer - 1e-12) zt = snap_top(z_ + p_.min_layer, true);
-  c.top = zt >= zmax;
-  if (c.top) zt = snap_top(std::max(zmax, z_ + p_.min_layer), true);
+  // A top within ε under the highest point is the top: the points above it are held by
+  // its top cap (holds() measures them), and a top cap at the very highest point would
+  // stand a rim's height above a dome's surface.
+  c.top = zt >= zmax - p_.tol;
+  if (zt >= zmax) zt = snap_top(std::max(zmax, z_ + p_.min_layer), true);
   c.z_top = zt;
   c.t = zt - z_;
 
@@ -213,6 +239,8 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   c.contours = caps.inside.empty() && caps.outside.empty() ? walls
                                                            : add_cap_regions(walls, caps, p_.contour);
   if (!contour_problems(c.contours, 1).empty()) c.contours = separate_touching(c.contours);
+  if (!regions_.empty()) c.contours = fill_covered_holes(c.contours, zt, c.top);
+  if (p_.sliver_width > 0) c.contours = drop_slivers(c.contours, p_.sliver_width);
   const RegionIndex region(c.contours);
   // A slab that holds points holds material: a layer left empty between two others
   // would leave a gap in the solid (a floating tip above it) even where every point is
@@ -220,12 +248,26 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   std::size_t failed_at = 0;
   c.ok = (!c.contours.empty() || slab.points == 0 || c.top) &&
          holds(zt, c.top, strict, {zt, &region}, c.pending, failed_at);
+  // The other half: the candidate's own surface near the scanned one.
+  if (c.ok && p_.scan) {
+    PartSurfaceParams sp;
+    sp.tol = p_.tol;
+    sp.stop_at_first = true;
+    static const Paths kNone;
+    c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), c.contours, z_, zt,
+                                 c.top, *p_.scan, sp);
+    c.ok = c.part.all().holds(p_.tol);
+  }
   if (trace_) {
+    const SurfacePatchError pe = c.part.all();
     std::string line = fmt::format(
         "  try zb={:.4f} t={:.4f} top={:d} pts={} flat={} walls={} in={} out={} -> {}", z_, c.t,
         c.top, slab.points, slab.flat.size(), walls.size(), caps.inside.size(),
         caps.outside.size(), c.ok ? "holds" : "fails");
-    if (!c.ok && !c.contours.empty()) {
+    if (pe.samples > 0)
+      line += fmt::format(" part {:.4f} at ({:.3f} {:.3f} {:.3f})", pe.worst, pe.where.x(), pe.where.y(),
+                          pe.where.z());
+    if (!c.ok && !c.contours.empty() && pe.holds(p_.tol)) {
       const Eigen::Vector3d q = cloud_.xyz(failed_at);
       const LayeredSolid::ExtraLayer layer{zt, &region};
       line += fmt::format(" at ({:.3f} {:.3f} {:.3f}) d={:.4f} flat={:d}", q.x(), q.y(), q.z(),
@@ -332,8 +374,9 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
       }
     }
   }
-  solid_.push_layer(lo.z_top, lo.contours);
+  push_layer(lo.z_top, lo.contours);
 
+  out.part = lo.part;
   out.z_top = lo.z_top;
   out.contours = std::move(lo.contours);
   out.points = lo.points;
@@ -349,18 +392,28 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   return built;
 }
 
+void ThicknessSearch::push_layer(double z_top, const Paths& contours) {
+  solid_.push_layer(z_top, contours);
+  regions_.push_back(contours);
+}
+
+void ThicknessSearch::pop_layer() {
+  solid_.pop_layer();
+  regions_.pop_back();
+}
+
 std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>& progress) {
   std::vector<Built> layers;
   while (cloud_.size() > 0 && (layers.empty() || !layers.back().choice.top)) {
     Built b = size_layer(false);
-    if (!b.choice.within_tol && !b.pending_in.empty() && !layers.empty() &&
+    if (!b.choice.within_tol && (!b.pending_in.empty() || p_.scan) && !layers.empty() &&
         !layers.back().choice.strict) {
-      // The layer below left points no thickness of this one could hold: re-size it
-      // without deferring anything, then this one again.
-      solid_.pop_layer();  // this one
+      // The layer below left points, or a top region, that no thickness of this one could
+      // hold: re-size it without deferring anything, then this one again.
+      pop_layer();  // this one
       Built prev = std::move(layers.back());
       layers.pop_back();
-      solid_.pop_layer();
+      pop_layer();
       z_ = prev.choice.z_bottom;
       pending_ = prev.pending_in;
       last_thickness_ = 0.0;

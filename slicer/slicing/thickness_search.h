@@ -36,6 +36,8 @@
 #include <vector>
 
 #include "slicer/error/layered_solid.h"
+#include "slicer/error/part_surface_error.h"
+#include "slicer/error/scan_surface.h"
 #include "slicer/slicing/layer_contours.h"
 #include "slicer/slicing/z_sorted_cloud.h"
 
@@ -53,6 +55,11 @@ struct ThicknessSearchParams {
   double contour_window = 0.1;      // walls of thinner slabs are fitted from this tall a window, mm
   std::size_t max_wall_points = 12000;  // contours of denser slabs are traced from a subsample
   LayerContourParams contour;       // contour construction
+  // Part → scan: when set, every candidate's own surface (its walls over the full slab,
+  // the cap on its bottom plane against the layer below, and its top cap if it is the
+  // top layer) must lie within ε of this scanned surface too (part_surface_error.h).
+  const ScanSurface* scan = nullptr;
+  double sliver_width = 0.0;        // loops of mean width 2·area/perimeter under this go, mm
 };
 
 struct LayerChoice {
@@ -62,7 +69,8 @@ struct LayerChoice {
   double rough_thickness = 0;       // from the band-width conditions, mm
   std::size_t candidates = 0;       // fine-search evaluations
   bool wall_fallback = false;       // --method ansas closed no loop here: WAS's walls used
-  bool within_tol = true;           // did the conservative 3D check hold?
+  bool within_tol = true;           // did both halves hold (scan → part conservatively)?
+  LayerSurfaceError part;           // part → scan of the layer as judged (walls, bottom cap)
   bool top = false;
   bool strict = false;              // sized without pending points (after a backtrack)
   std::size_t pending_out = 0;      // points left for the next layer to hold
@@ -87,6 +95,7 @@ class ThicknessSearch {
     Paths contours;
     std::size_t points = 0;
     std::vector<std::size_t> pending;  // sorted-cloud indices left for the next layer
+    LayerSurfaceError part;            // its own surface against the scan
   };
   struct Built {
     LayerChoice choice;
@@ -100,6 +109,9 @@ class ThicknessSearch {
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   Built size_layer(bool strict);
+  Paths fill_covered_holes(const Paths& region, double z_top, bool top) const;
+  void push_layer(double z_top, const Paths& contours);
+  void pop_layer();
 
   CapDemands cap_demands(const HalfSlabs& slab, bool top, double z_top,
                          const LayeredSolid::ExtraLayer& walls) const;
@@ -112,6 +124,7 @@ class ThicknessSearch {
   std::vector<std::size_t> pending_;    // given to the layer being sized
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
   LayeredSolid solid_;
+  std::vector<Paths> regions_;          // the contours of solid_'s layers (caps need them)
   bool trace_ = false;                  // CLOUDRP_TRACE_SEARCH: one line per candidate on stderr
 };
 

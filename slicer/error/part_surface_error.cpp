@@ -1,0 +1,269 @@
+#include "slicer/error/part_surface_error.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "slicer/geometry/region_index.h"
+#include "slicer/geometry/region_ops.h"
+
+namespace cloudrp {
+
+void SurfacePatchError::merge(const SurfacePatchError& o) {
+  // Ties go to the lexicographically smaller location, so the result is independent of
+  // the merge order.
+  const bool better = o.samples > 0 && (samples == 0 || o.worst > worst ||
+                                        (o.worst == worst && std::lexicographical_compare(
+                                                                 o.where.data(), o.where.data() + 3,
+                                                                 where.data(), where.data() + 3)));
+  if (better) {
+    worst = o.worst;
+    where = o.where;
+  }
+  area += o.area;
+  area_over += o.area_over;
+  samples += o.samples;
+}
+
+SurfacePatchError LayerSurfaceError::all() const {
+  SurfacePatchError e = walls;
+  e.merge(bottom_cap);
+  e.merge(top_cap);
+  return e;
+}
+
+namespace {
+
+struct Resolved {
+  double tol, finest, refine_above;
+  bool stop;
+};
+
+Resolved resolve(const PartSurfaceParams& p) {
+  Resolved r;
+  r.tol = p.tol;
+  r.finest = p.finest > 0 ? p.finest : p.tol / 4.0;
+  r.refine_above = p.refine_above > 0 ? std::min(p.refine_above, p.tol) : p.tol;
+  r.stop = p.stop_at_first;
+  return r;
+}
+
+// The cells a patch starts from are about ε wide (four finest cells).
+double start_cell(const Resolved& r) { return 4.0 * r.finest; }
+
+void record(SurfacePatchError& e, double d, const Eigen::Vector3d& q, double area, const Resolved& r) {
+  SurfacePatchError s;
+  s.worst = d;
+  s.where = q;
+  s.area = area;
+  s.area_over = d > r.tol ? area : 0.0;
+  s.samples = 1;
+  e.merge(s);
+}
+
+// One closed loop, by arc length.
+struct Loop {
+  std::vector<Eigen::Vector2d> v;
+  std::vector<double> s;  // s[i]: arc length at v[i]; s[n] = total
+  double length() const { return s.back(); }
+  Eigen::Vector2d at(double t) const {
+    const std::size_t n = v.size();
+    auto it = std::upper_bound(s.begin(), s.end(), t);
+    std::size_t i = it == s.begin() ? 0 : static_cast<std::size_t>(it - s.begin()) - 1;
+    if (i >= n) i = n - 1;
+    const double len = s[i + 1] - s[i];
+    const double f = len > 0 ? std::clamp((t - s[i]) / len, 0.0, 1.0) : 0.0;
+    return v[i] + f * (v[(i + 1) % n] - v[i]);
+  }
+};
+
+Loop make_loop(const Path& p) {
+  Loop l;
+  l.v.reserve(p.size());
+  for (const Point2& q : p) l.v.emplace_back(to_mm(q.x), to_mm(q.y));
+  l.s.assign(1, 0.0);
+  for (std::size_t i = 0; i < l.v.size(); ++i)
+    l.s.push_back(l.s.back() + (l.v[(i + 1) % l.v.size()] - l.v[i]).norm());
+  return l;
+}
+
+// A wall cell [s0, s1] × [z0, z1] of one loop. Euclidean distance <= arc length, so every
+// point of the cell lies within half its diagonal of the centre.
+void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, const ScanSurface& scan,
+               const Resolved& r, std::atomic<bool>& stop, SurfacePatchError& e) {
+  if (r.stop && stop.load(std::memory_order_relaxed)) return;
+  const double ds = s1 - s0, dz = z1 - z0;
+  const Eigen::Vector2d c2 = loop.at(0.5 * (s0 + s1));
+  const Eigen::Vector3d q(c2.x(), c2.y(), 0.5 * (z0 + z1));
+  const double d = scan.distance(q);
+  const double radius = 0.5 * std::hypot(ds, dz);
+  const bool finest = std::max(ds, dz) <= r.finest * (1.0 + 1e-9);
+  if (d + radius <= r.refine_above || finest) {
+    record(e, d, q, ds * dz, r);
+    if (d > r.tol) stop.store(true, std::memory_order_relaxed);
+    return;
+  }
+  const bool split_s = ds > r.finest * (1.0 + 1e-9), split_z = dz > r.finest * (1.0 + 1e-9);
+  const double sm = 0.5 * (s0 + s1), zm = 0.5 * (z0 + z1);
+  if (split_s && split_z) {
+    wall_cell(loop, s0, sm, z0, zm, scan, r, stop, e);
+    wall_cell(loop, sm, s1, z0, zm, scan, r, stop, e);
+    wall_cell(loop, s0, sm, zm, z1, scan, r, stop, e);
+    wall_cell(loop, sm, s1, zm, z1, scan, r, stop, e);
+  } else if (split_s) {
+    wall_cell(loop, s0, sm, z0, z1, scan, r, stop, e);
+    wall_cell(loop, sm, s1, z0, z1, scan, r, stop, e);
+  } else {
+    wall_cell(loop, s0, s1, z0, zm, scan, r, stop, e);
+    wall_cell(loop, s0, s1, zm, z1, scan, r, stop, e);
+  }
+}
+
+// A cap cell: the square of side h centred on c.
+void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double z,
+              const ScanSurface& scan, const Resolved& r, std::atomic<bool>& stop,
+              SurfacePatchError& e) {
+  if (r.stop && stop.load(std::memory_order_relaxed)) return;
+  const double radius = h * std::sqrt(0.5);
+  const bool inside = cap.contains(c);
+  if (!inside && cap.boundary_distance(c, radius) == RegionIndex::kInf) return;  // off the cap
+  const Eigen::Vector3d q(c.x(), c.y(), z);
+  const bool finest = h <= r.finest * (1.0 + 1e-9);
+  if (finest && !inside) return;  // the part in the cap lies at its rim: measured on the wall
+  const double d = scan.distance(q);
+  if (d + radius <= r.refine_above || finest) {
+    if (inside) {
+      record(e, d, q, h * h, r);
+      if (d > r.tol) stop.store(true, std::memory_order_relaxed);
+    }
+    return;
+  }
+  const double k = 0.25 * h;
+  for (int i = 0; i < 4; ++i)
+    cap_cell(cap, c + Eigen::Vector2d((i & 1) ? k : -k, (i & 2) ? k : -k), 0.5 * h, z, scan, r, stop, e);
+}
+
+// Merge per-task results in task order: deterministic whatever the scheduling.
+SurfacePatchError merge_all(const std::vector<SurfacePatchError>& parts) {
+  SurfacePatchError e;
+  for (const SurfacePatchError& p : parts) e.merge(p);
+  return e;
+}
+
+}  // namespace
+
+SurfacePatchError wall_error(const Paths& region, double z_bottom, double z_top,
+                             const ScanSurface& scan, const PartSurfaceParams& params) {
+  const Resolved r = resolve(params);
+  if (!(z_top > z_bottom) || region.empty()) return {};
+  struct Task {
+    std::size_t loop;
+    double s0, s1;
+  };
+  std::vector<Loop> loops;
+  std::vector<Task> tasks;
+  const double h = start_cell(r);
+  for (const Path& p : region) {
+    if (p.size() < 2) continue;
+    loops.push_back(make_loop(p));
+    const double len = loops.back().length();
+    if (!(len > 0)) continue;
+    const std::size_t n = static_cast<std::size_t>(std::ceil(len / h));
+    for (std::size_t i = 0; i < n; ++i)
+      tasks.push_back({loops.size() - 1, len * static_cast<double>(i) / static_cast<double>(n),
+                       len * static_cast<double>(i + 1) / static_cast<double>(n)});
+  }
+  const std::size_t nz = static_cast<std::size_t>(std::ceil((z_top - z_bottom) / h));
+  std::vector<SurfacePatchError> parts(tasks.size());
+  std::atomic<bool> stop{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 64),
+                    [&](const tbb::blocked_range<std::size_t>& b) {
+                      for (std::size_t i = b.begin(); i < b.end(); ++i)
+                        for (std::size_t j = 0; j < nz; ++j) {
+                          const double z0 = z_bottom + (z_top - z_bottom) * static_cast<double>(j) / static_cast<double>(nz);
+                          const double z1 = z_bottom + (z_top - z_bottom) * static_cast<double>(j + 1) / static_cast<double>(nz);
+                          wall_cell(loops[tasks[i].loop], tasks[i].s0, tasks[i].s1, z0, z1, scan, r, stop, parts[i]);
+                        }
+                    });
+  return merge_all(parts);
+}
+
+SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
+                            const ScanSurface& scan, const PartSurfaceParams& params) {
+  const Resolved r = resolve(params);
+  const Paths cap = region_union(region_difference(below, above), region_difference(above, below));
+  if (cap.empty()) return {};
+  const RegionIndex index(cap);
+  Eigen::Vector2d lo(RegionIndex::kInf, RegionIndex::kInf), hi = -lo;
+  for (const Path& p : cap)
+    for (const Point2& q : p) {
+      const Eigen::Vector2d v(to_mm(q.x), to_mm(q.y));
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  const double h = start_cell(r);
+  const std::size_t nx = static_cast<std::size_t>(std::ceil((hi.x() - lo.x()) / h)) + 1;
+  const std::size_t ny = static_cast<std::size_t>(std::ceil((hi.y() - lo.y()) / h)) + 1;
+  std::vector<SurfacePatchError> parts(ny);
+  std::atomic<bool> stop{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny, 4), [&](const tbb::blocked_range<std::size_t>& b) {
+    for (std::size_t j = b.begin(); j < b.end(); ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        cap_cell(index, lo + Eigen::Vector2d((static_cast<double>(i) + 0.5) * h, (static_cast<double>(j) + 0.5) * h), h, z,
+                 scan, r, stop, parts[j]);
+  });
+  return merge_all(parts);
+}
+
+LayerSurfaceError layer_surface_error(const Paths& below, const Paths& region, double z_bottom,
+                                      double z_top, bool top, const ScanSurface& scan,
+                                      const PartSurfaceParams& params) {
+  LayerSurfaceError e;
+  e.walls = wall_error(region, z_bottom, z_top, scan, params);
+  if (params.stop_at_first && !e.walls.holds(params.tol)) return e;
+  e.bottom_cap = cap_error(below, region, z_bottom, scan, params);
+  if (params.stop_at_first && !e.bottom_cap.holds(params.tol)) return e;
+  if (top) e.top_cap = cap_error(region, {}, z_top, scan, params);
+  return e;
+}
+
+namespace {
+Paths region_of(const Layer& layer) {
+  Paths p;
+  p.reserve(layer.contours.size());
+  for (const Contour& c : layer.contours) p.push_back(c.points);
+  return p;
+}
+}  // namespace
+
+PartSurfaceParams report_surface_params(double tol) {
+  PartSurfaceParams p;
+  p.tol = tol;
+  p.finest = tol / 4.0;
+  p.refine_above = tol / 2.0;
+  return p;
+}
+
+PartSurfaceError measure_part_surface_error(const LayerStack& stack, const ScanSurface& scan,
+                                            const PartSurfaceParams& params) {
+  PartSurfaceError out;
+  out.layers.resize(stack.size());
+  Paths below;
+  for (std::size_t k = 0; k < stack.size(); ++k) {
+    Paths region = region_of(stack.layers[k]);
+    out.layers[k] = layer_surface_error(below, region, stack.z_bottom(k), stack.layers[k].z_top,
+                                        k + 1 == stack.size(), scan, params);
+    const SurfacePatchError all = out.layers[k].all();
+    const bool worse = all.samples > 0 && (out.total.samples == 0 || all.worst > out.total.worst);
+    out.total.merge(all);
+    if (worse) out.worst_layer = k;
+    if (all.area_over > 0) ++out.layers_over;
+    below = std::move(region);
+  }
+  return out;
+}
+
+}  // namespace cloudrp

@@ -1,0 +1,86 @@
+// part_surface_error.h — the second half of the tolerance: how far the part's own
+// surface lies from the scanned surface (part → scan), as an inspector finds it when the
+// built part is compared with the scan.
+//
+// The part is the layered solid of layered_solid.h. Its surface is, per layer k,
+//   - the walls ∂A_k × [z_bottom(k), z_top(k)], over the slab's full height, and
+//   - the cap on its bottom plane, the region A_{k-1} XOR A_k (A_{-1} = empty: the
+//     platform cap of layer 0 is A_0), and for the top layer the cap A_top on its top.
+// Every point of that surface must lie within ε of the scanned surface (scan_surface.h).
+//
+// Sampling: the distance to the scanned surface is 1-Lipschitz, so a patch of surface
+// within radius r of a sample at distance d lies within d + r. Walls are cut into cells
+// (arc length along each loop × height), caps into squares; a cell whose bound d + r
+// exceeds `refine_above` is split until its cells are `finest` wide, where the sample
+// itself decides. So where the surface can be beyond ε it is sampled at `finest` (ε/4 by
+// default, as an inspector's sampling), and everywhere else it is certified within
+// `refine_above` (≤ ε) by the bound. Cap cells are sampled at their centres inside the
+// cap region; the rim of a cap is the end of a wall and is measured there. Approximate:
+// the scanned surface is a model (see scan_surface.h), and a feature narrower than
+// `finest` between two samples can be missed.
+//
+// Inputs: regions as clean contours (fixed point), heights in mm. Outputs in mm, mm².
+// Deterministic (results do not depend on thread count); parallel (TBB).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "slicer/error/scan_surface.h"
+#include "slicer/geometry/coord.h"
+#include "slicer/layers/layer_stack.h"
+
+namespace cloudrp {
+
+struct PartSurfaceParams {
+  double tol = 0.1;            // ε, mm
+  double finest = 0.0;         // finest cell, mm (0: ε/4)
+  double refine_above = 0.0;   // refine cells whose bound exceeds this, mm (0: ε)
+  bool stop_at_first = false;  // stop at the first sample beyond ε (a judge, not a report)
+};
+
+struct SurfacePatchError {
+  double worst = 0.0;  // largest sampled distance, mm (exact to sampling where > refine_above)
+  Eigen::Vector3d where{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};  // of the worst
+  double area = 0.0;       // surface sampled, mm²
+  double area_over = 0.0;  // of which sampled beyond ε, mm²
+  std::size_t samples = 0;
+
+  void merge(const SurfacePatchError& o);
+  bool holds(double tol) const { return worst <= tol; }
+};
+
+// The walls of `region` over [z_bottom, z_top].
+SurfacePatchError wall_error(const Paths& region, double z_bottom, double z_top,
+                             const ScanSurface& scan, const PartSurfaceParams& params);
+// The cap on plane z between the region below and the region above (their XOR).
+SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
+                            const ScanSurface& scan, const PartSurfaceParams& params);
+
+struct LayerSurfaceError {
+  SurfacePatchError walls, bottom_cap, top_cap;  // top_cap: the top layer only
+  SurfacePatchError all() const;
+};
+
+struct PartSurfaceError {
+  std::vector<LayerSurfaceError> layers;
+  SurfacePatchError total;
+  std::size_t worst_layer = 0;
+  std::size_t layers_over = 0;  // layers with some sampled surface beyond ε
+};
+
+// The sampling `check` and `slice` report with: finest ε/4, and every cell that can be
+// beyond ε/2 sampled at the finest, so a worst figure above ε/2 is measured, not bounded.
+PartSurfaceParams report_surface_params(double tol);
+
+PartSurfaceError measure_part_surface_error(const LayerStack& stack, const ScanSurface& scan,
+                                            const PartSurfaceParams& params);
+
+// The surface of layer k of `stack` (walls, bottom cap, and top cap if it is the last).
+LayerSurfaceError layer_surface_error(const Paths& below, const Paths& region, double z_bottom,
+                                      double z_top, bool top, const ScanSurface& scan,
+                                      const PartSurfaceParams& params);
+
+}  // namespace cloudrp

@@ -1,0 +1,77 @@
+#include "slicer/error/scan_surface.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+
+namespace cloudrp {
+
+ScanSurface::ScanSurface(const CloudPoints& points, const ScanSurfaceParams& params)
+    : points_(points),
+      p_(params),
+      tree_(points),
+      planes_(static_cast<std::size_t>(points.rows())),
+      state_(std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(points.rows()))) {
+  if (p_.k < 3) p_.k = 3;
+}
+
+ScanSurface::~ScanSurface() = default;
+
+ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
+  Plane pl;
+  const std::size_t k = std::min(p_.k, size());
+  std::vector<std::size_t> idx(k);
+  std::vector<double> d2(k);
+  const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
+  const std::size_t n = tree_.knn(q.data(), k, idx.data(), d2.data());
+  if (n < 3) return pl;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < n; ++j) c += points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+  c /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - c;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d ev = es.eigenvalues();  // ascending
+  const double sum = ev.sum();
+  pl.centre = c;
+  pl.normal = es.eigenvectors().col(0).normalized();
+  pl.radius2 = d2[n - 1];
+  pl.planar = sum > 0 && ev(0) / sum <= p_.max_variation;
+  return pl;
+}
+
+const ScanSurface::Plane& ScanSurface::plane(std::size_t i) const {
+  std::atomic<std::uint8_t>& s = state_[i];
+  if (s.load(std::memory_order_acquire) == 2) return planes_[i];
+  std::uint8_t expected = 0;
+  if (s.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+    planes_[i] = fit(i);
+    s.store(2, std::memory_order_release);
+    return planes_[i];
+  }
+  // Another thread is fitting it: wait (a fit takes microseconds). The result is the
+  // same whoever computes it.
+  while (s.load(std::memory_order_acquire) != 2) {
+  }
+  return planes_[i];
+}
+
+double ScanSurface::distance(const Eigen::Vector3d& q) const {
+  if (size() == 0) return std::numeric_limits<double>::infinity();
+  std::size_t i = 0;
+  double d2 = 0;
+  tree_.knn(q.data(), 1, &i, &d2);
+  const double point_distance = std::sqrt(d2);
+  const Plane& pl = plane(i);
+  if (!pl.planar) return point_distance;
+  const Eigen::Vector3d v = q - pl.centre;
+  const double along = pl.normal.dot(v);
+  const double tangential2 = v.squaredNorm() - along * along;
+  if (tangential2 > pl.radius2) return point_distance;
+  return std::fabs(along);
+}
+
+}  // namespace cloudrp

@@ -1,0 +1,70 @@
+// scan_surface.h — the scanned surface as an inspector models it: the distance from any
+// point in space to the surface a point cloud samples.
+//
+// Input: the cloud (#P by 3, mm, build coordinates). Model (the usual cloud-to-cloud
+// local model, as CloudCompare's "local model" distance): for a query q, find the
+// nearest cloud point p; fit the least-squares plane to p's k nearest points (centroid
+// c, unit normal n, radius r = distance from p to its k-th neighbour). When that
+// neighbourhood is planar (surface variation λ0 / (λ0+λ1+λ2) <= max_variation) and q
+// projects onto the plane within r of c, the distance is |n·(q − c)|; otherwise — q
+// beyond the neighbourhood, or p on a sharp edge or corner where no plane fits — it is
+// the point distance |q − p|.
+//
+// What it does with noise: the plane averages k points, so noise of σ adds about σ/√k
+// to a distance measured in a plane, and about σ where the point distance is used. With
+// sharp edges: the neighbourhood there is not planar, so the point distance is used,
+// which overestimates the true distance by at most about the point spacing (never
+// underestimates: a tilted plane across an edge would). Both are approximations of the
+// distance to the (unknown) surface and are documented as such in docs/slicing.md.
+//
+// Planes are fitted lazily, on the first query that needs them, and cached; queries
+// are thread-safe and deterministic (the cached value does not depend on which thread
+// fitted it). The cloud must outlive the ScanSurface and must not change.
+#pragma once
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "slicer/cloud/cloud_kdtree.h"
+#include "slicer/cloud/point_cloud.h"
+
+namespace cloudrp {
+
+struct ScanSurfaceParams {
+  std::size_t k = 16;           // neighbours of a local plane
+  double max_variation = 0.02;  // planarity limit λ0 / (λ0+λ1+λ2)
+};
+
+class ScanSurface {
+ public:
+  explicit ScanSurface(const CloudPoints& points, const ScanSurfaceParams& params = {});
+  ~ScanSurface();
+  ScanSurface(const ScanSurface&) = delete;
+  ScanSurface& operator=(const ScanSurface&) = delete;
+
+  std::size_t size() const { return static_cast<std::size_t>(points_.rows()); }
+
+  // Distance (mm) from q to the scanned surface (see the model above); +inf for an
+  // empty cloud.
+  double distance(const Eigen::Vector3d& q) const;
+
+ private:
+  struct Plane {
+    Eigen::Vector3d centre{0, 0, 0}, normal{0, 0, 1};
+    double radius2 = 0.0;  // squared radius of the neighbourhood, mm²
+    bool planar = false;
+  };
+  Plane fit(std::size_t i) const;
+  const Plane& plane(std::size_t i) const;
+
+  const CloudPoints& points_;
+  ScanSurfaceParams p_;
+  CloudKdTree tree_;
+  mutable std::vector<Plane> planes_;
+  mutable std::unique_ptr<std::atomic<std::uint8_t>[]> state_;  // 0 none, 1 fitting, 2 done
+};
+
+}  // namespace cloudrp
