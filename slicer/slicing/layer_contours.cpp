@@ -155,7 +155,7 @@ std::vector<Loop2d> was_loops(const HalfSlabs& slab, const LayerContourParams& p
     for (std::size_t i = 0; i < sp_l.size(); ++i) S.row(static_cast<Eigen::Index>(i)) = sp_l[i].transpose();
     Eigen::MatrixX2d D(static_cast<Eigen::Index>(data[l].size()), 2);
     for (std::size_t i = 0; i < data[l].size(); ++i) D.row(static_cast<Eigen::Index>(i)) = data[l][i].transpose();
-    const WaveletCurve wc = wavelet_curve(S, D, p.tol, wp);
+    const WaveletCurve wc = wavelet_curve(S, D, p.curve_tol > 0 ? p.curve_tol : p.tol, wp);
     Loop2d& poly = loops[l];
     for (Eigen::Index i = 0; i < wc.polygon.rows(); ++i) poly.emplace_back(wc.polygon(i, 0), wc.polygon(i, 1));
   });

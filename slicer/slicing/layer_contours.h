@@ -27,7 +27,10 @@ namespace cloudrp {
 
 struct LayerContourParams {
   ContourMethod method = ContourMethod::was;
-  double tol = 0.1;            // ε, mm: the 2D fit tolerance of the curve step
+  double tol = 0.1;            // ε, mm
+  double curve_tol = 0.0;      // 2D fit tolerance of the wavelet curve step, mm (0: ε); the
+                               // slicer asks for less than ε, leaving the rest of ε to the
+                               // wall's slope over the slab's height (part → scan)
   double sort_radius = 0.1;    // tangent walk neighbourhood, mm
   double spacing = 0.01;       // typical point spacing, mm (ANSAS auto parameters)
   double min_loop_area = 0.0;  // loops enclosing less are dropped, mm²

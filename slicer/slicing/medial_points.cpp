@@ -75,7 +75,11 @@ Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
       if (cloud.z(i) - zb > prm.cap_tol && zt - cloud.z(i) > prm.cap_tol) ++h.flat_inside;
       return;
     }
-    pts.push_back(cloud.xy(i));
+    if (prm.slope_shift.empty()) {
+      pts.push_back(cloud.xy(i));
+    } else {
+      pts.push_back(cloud.xy(i) + (zm - cloud.z(i)) * prm.slope_shift[i].cast<double>());
+    }
     idx.push_back(i);
   };
   // Dense slabs: the walls are traced from every k-th point (in height order, so both

@@ -44,6 +44,11 @@ struct HalfSlabParams {
   double reach_above = 0.0; // ... and this far above it (flat points only from the slab)
   std::size_t max_wall_points = 0;  // trace walls from at most ~this many points (0: all)
   std::span<const std::uint8_t> flat;  // per sorted-cloud index: near-horizontal surface
+  // Per sorted-cloud index (may be empty): the horizontal move, mm per mm of height, that
+  // takes a wall point along its tangent plane to the slab's mid-plane. With it the wall
+  // points project to where the surface crosses the mid-plane, not where it is at their
+  // own height: the band of a sloped wall shrinks to its noise (see slope_shift.h).
+  std::span<const Eigen::Vector2f> slope_shift;
 };
 
 struct HalfSlabs {

@@ -9,6 +9,7 @@
 
 #include "slicer/cloud/point_spacing.h"
 #include "slicer/error/scan_surface.h"
+#include "slicer/slicing/slope_shift.h"
 #include "slicer/slicing/surface_slope.h"
 #include "slicer/slicing/thickness_search.h"
 #include "slicer/slicing/z_sorted_cloud.h"
@@ -44,14 +45,18 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // z order, the near-horizontal surfaces at the scale of ε, and the point spacing (a
   // k-d tree over the whole cloud, single-threaded, so worth overlapping).
   std::optional<ZSortedCloud> sorted_storage;
-  std::vector<float> slope;
+  std::vector<Eigen::Vector3f> normals;
   tbb::parallel_invoke([&] { sorted_storage.emplace(res.build_points); },
-                       [&] { slope = surface_slope(res.build_points, params.tol); },
+                       [&] { normals = surface_normals(res.build_points, params.tol); },
                        [&] { res.spacing = point_spacing(res.build_points); });
   const ZSortedCloud& sorted = *sorted_storage;
   std::vector<std::uint8_t> flat(sorted.size());
-  for (std::size_t i = 0; i < sorted.size(); ++i)
-    flat[i] = static_cast<double>(slope[sorted.original_index(i)]) >= params.flat_nz ? 1 : 0;
+  std::vector<Eigen::Vector3f> sorted_normals(sorted.size());
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    sorted_normals[i] = normals[sorted.original_index(i)];
+    flat[i] = std::fabs(static_cast<double>(sorted_normals[i].z())) >= params.flat_nz ? 1 : 0;
+  }
+  const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals);
   res.times.sort_s = seconds_since(t0);
 
   ThicknessSearchParams tp;
@@ -67,11 +72,13 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.contour_window = std::max(params.tol, 4.0 * res.spacing);
   tp.contour.method = params.method;
   tp.contour.tol = params.tol;
+  tp.contour.curve_tol = params.curve_factor * params.tol;
   tp.contour.sort_radius = params.sort_radius_factor * params.tol;
   tp.contour.cap_cell = 0.5 * params.tol;
   // Part → scan: every candidate's own surface is judged against the scanned surface.
   const ScanSurface scan(res.build_points);
   tp.scan = &scan;
+  tp.slope_shift = shift;
   tp.sliver_width = 0.5 * params.tol;
 
   t0 = std::chrono::steady_clock::now();

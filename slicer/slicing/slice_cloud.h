@@ -35,6 +35,7 @@ struct SliceParams {
   Eigen::Vector3d build_dir{0, 0, 1};   // build direction in cloud coordinates
   double band_factor = 1.0;             // rough-slicing band tolerance, in units of ε
   double sort_radius_factor = 1.0;      // tangent-walk radius, in units of ε
+  double curve_factor = 0.5;            // WAS curve-step 2D tolerance, in units of ε
   double precision = 0.04;              // relative precision of the fine thickness search
   double flat_nz = 0.9;                 // |n_z| above which a surface counts as horizontal (~26°)
   bool measure = true;                  // measure the finished stack (measure_shape_error)

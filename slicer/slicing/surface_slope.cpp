@@ -34,8 +34,15 @@ std::uint64_t voxel_key(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
 }  // namespace
 
 std::vector<float> surface_slope(const CloudPoints& pts, double h) {
+  const std::vector<Eigen::Vector3f> normals = surface_normals(pts, h);
+  std::vector<float> out(normals.size());
+  for (std::size_t i = 0; i < normals.size(); ++i) out[i] = std::fabs(normals[i].z());
+  return out;
+}
+
+std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h) {
   const std::size_t n = static_cast<std::size_t>(pts.rows());
-  std::vector<float> out(n, 0.0f);
+  std::vector<Eigen::Vector3f> out(n, Eigen::Vector3f::Zero());
   if (n == 0) return out;
   const Eigen::Vector3d lo = pts.colwise().minCoeff().transpose();
   // Keep voxel indices within the 21-bit key range.
@@ -72,7 +79,7 @@ std::vector<float> surface_slope(const CloudPoints& pts, double h) {
   }
 
   // Per voxel: the normal of its 3×3×3 block.
-  std::vector<float> vnz(vkey.size(), 0.0f);
+  std::vector<Eigen::Vector3f> vnz(vkey.size(), Eigen::Vector3f::Zero());
   tbb::parallel_for(std::size_t{0}, vkey.size(), [&](std::size_t v) {
     const std::uint64_t k = vkey[v];
     const std::int64_t ix = static_cast<std::int64_t>(k >> 42), iy = static_cast<std::int64_t>((k >> 21) & 0x1FFFFF),
@@ -93,7 +100,9 @@ std::vector<float> surface_slope(const CloudPoints& pts, double h) {
     const Eigen::Matrix3d cov = sum.ss / sum.n - mean * mean.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
     es.computeDirect(cov);
-    vnz[v] = static_cast<float>(std::fabs(es.eigenvectors().col(0).z()));
+    Eigen::Vector3d nrm = es.eigenvectors().col(0).normalized();
+    if (nrm.z() < 0 || (nrm.z() == 0 && (nrm.y() < 0 || (nrm.y() == 0 && nrm.x() < 0)))) nrm = -nrm;
+    vnz[v] = nrm.cast<float>();
   });
   for (std::size_t i = 0; i < n; ++i) out[i] = vnz[voxel_of[i]];
   return out;

@@ -15,6 +15,7 @@
 // the points the contours must fit (walls).
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "slicer/cloud/point_cloud.h"
@@ -22,5 +23,9 @@
 namespace cloudrp {
 
 std::vector<float> surface_slope(const CloudPoints& build_points, double scale_mm);
+
+// The unit normals themselves, by the same estimate, unoriented (sign chosen so that
+// n_z >= 0); zero where a block has fewer than 4 points.
+std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& build_points, double scale_mm);
 
 }  // namespace cloudrp

@@ -21,6 +21,7 @@ namespace cloudrp {
 ThicknessSearch::ThicknessSearch(const ZSortedCloud& cloud, std::vector<std::uint8_t> flat,
                                  const ThicknessSearchParams& params, double z_platform)
     : cloud_(cloud), flat_(std::move(flat)), p_(params), z_platform_(z_platform), z_(z_platform),
+      columns_(cloud, params.contour.cap_cell),
       trace_(std::getenv("CLOUDRP_TRACE_SEARCH") != nullptr) {
   solid_.set_platform(z_platform);
 }
@@ -169,31 +170,29 @@ CapDemands ThicknessSearch::cap_demands(const HalfSlabs& slab, bool top, double 
   return d;
 }
 
-Paths ThicknessSearch::fill_covered_holes(const Paths& region, double z_top, bool top) const {
-  // A hole of this layer's region that holds none of the slab's points and lies over
-  // material of the layer below is a surface passing above the slab (a dome, the pole of
-  // a sphere), not a hole: the flat points around it shaped a ring only because none lie
-  // inside. A real hole (a cup's interior, a torus's) is either empty below too or has
-  // the surface running through it.
+Paths ThicknessSearch::fill_enclosed_holes(const Paths& region, double z_top, bool top) const {
+  // A hole of this layer's region that holds none of the slab's points, with scanned
+  // surface both below and above it, is inside the part (the interior of a sphere's
+  // lowest rings, under a dome, at a pole): the flat points around it shaped a ring
+  // only because none lie inside. A real hole is open below or above (a torus's, a
+  // cup's interior) or has the surface running through it (its points are in it).
   Paths outers;
   for (const Path& p : region)
     if (!is_hole(p)) outers.push_back(p);
   const Paths holes = region_difference(outers, region);
   if (holes.empty()) return region;
   const IndexRange r = cloud_.range(z_, z_top, top);
+  const double rim = 2.0 * p_.contour.cap_cell;  // points this near its rim are the ring's own
   Paths fill;
   for (const Path& h : holes) {
     if (is_hole(h)) continue;  // an island inside a hole: leave it as it is
-    if (!region_difference({h}, regions_.back()).empty()) continue;
     const RegionIndex hole({h});
     bool empty = true;
-    // (points on its rim, within a raster cell of it, are the ring's own)
-    const double rim = 2.0 * p_.contour.cap_cell;
     for (std::size_t i = r.begin; i < r.end && empty; ++i) {
       const Eigen::Vector2d q = cloud_.xy(i);
       empty = !hole.contains(q) || hole.boundary_distance(q, rim) <= rim;
     }
-    if (empty) fill.push_back(h);
+    if (empty && columns_.encloses(h, z_, z_top, rim)) fill.push_back(h);
   }
   return fill.empty() ? region : region_union(region, fill);
 }
@@ -217,19 +216,22 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   hp.top_is_cap = c.top;
   hp.flat = flat_;
   hp.max_wall_points = p_.max_wall_points;
+  hp.slope_shift = p_.slope_shift;
   HalfSlabs slab;
   Paths walls;
   // Walls first; then only the flat points the walls leave unheld make demands on caps.
   // Walls of a slab thinner than the contour window are fitted from the window around
   // it; a slab whose wall points are too sparse to trace (no loop at all) is traced again
   // from a window twice, then four times as tall: the walls continue above and below.
+  // (Loops thinner than the sliver width count as none.)
   for (double window = p_.contour_window;; window *= 2.0) {
     const double widen = std::max(0.0, 0.5 * (window - c.t));
     hp.reach_below = std::min(widen, z_ - z_platform_);
     hp.reach_above = c.top ? 0.0 : widen;
     slab = analyse_half_slabs(cloud_, z_, zt, c.top, hp);
     LayerContours lc = build_layer_contours(slab, p_.contour);
-    walls = std::move(lc.contours);
+    // Slivers are no walls: a ring of sparse points broken into specks is no loop.
+    walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
     c.wall_fallback = lc.fallback;
     if (!walls.empty() || slab.fit.empty() || window >= 4.0 * p_.contour_window) break;
   }
@@ -239,7 +241,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   c.contours = caps.inside.empty() && caps.outside.empty() ? walls
                                                            : add_cap_regions(walls, caps, p_.contour);
   if (!contour_problems(c.contours, 1).empty()) c.contours = separate_touching(c.contours);
-  if (!regions_.empty()) c.contours = fill_covered_holes(c.contours, zt, c.top);
+  c.contours = fill_enclosed_holes(c.contours, zt, c.top);
   if (p_.sliver_width > 0) c.contours = drop_slivers(c.contours, p_.sliver_width);
   const RegionIndex region(c.contours);
   // A slab that holds points holds material: a layer left empty between two others

@@ -32,12 +32,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <limits>
 #include <vector>
 
 #include "slicer/error/layered_solid.h"
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/scan_surface.h"
+#include "slicer/slicing/column_extent.h"
 #include "slicer/slicing/layer_contours.h"
 #include "slicer/slicing/z_sorted_cloud.h"
 
@@ -60,6 +62,7 @@ struct ThicknessSearchParams {
   // top layer) must lie within ε of this scanned surface too (part_surface_error.h).
   const ScanSurface* scan = nullptr;
   double sliver_width = 0.0;        // loops of mean width 2·area/perimeter under this go, mm
+  std::span<const Eigen::Vector2f> slope_shift;  // per sorted index (slope_shift.h); may be empty
 };
 
 struct LayerChoice {
@@ -109,7 +112,7 @@ class ThicknessSearch {
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   Built size_layer(bool strict);
-  Paths fill_covered_holes(const Paths& region, double z_top, bool top) const;
+  Paths fill_enclosed_holes(const Paths& region, double z_top, bool top) const;
   void push_layer(double z_top, const Paths& contours);
   void pop_layer();
 
@@ -124,7 +127,8 @@ class ThicknessSearch {
   std::vector<std::size_t> pending_;    // given to the layer being sized
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
   LayeredSolid solid_;
-  std::vector<Paths> regions_;          // the contours of solid_'s layers (caps need them)
+  std::vector<Paths> regions_;
+  ColumnExtent columns_;                // lowest and highest point per column (holes)          // the contours of solid_'s layers (caps need them)
   bool trace_ = false;                  // CLOUDRP_TRACE_SEARCH: one line per candidate on stderr
 };
 

@@ -1,0 +1,34 @@
+// column_extent.h — for every column of a planar grid over a cloud, the lowest and the
+// highest point in it: "is there scanned surface above / below this area?".
+//
+// Input: the cloud (z-sorted, mm) and a cell size (mm). encloses(area, z_bottom, z_top)
+// says whether the cloud has points both below z_bottom and above z_top in the columns
+// whose centres lie inside `area` (farther than `rim` from its boundary, when any do):
+// a region the slab's own points leave empty but the surface closes over from below and
+// above is inside the part, not a hole through it. Cell-level, so approximate to a cell.
+// Build O(P); immutable; thread-safe queries.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "slicer/geometry/coord.h"
+#include "slicer/slicing/z_sorted_cloud.h"
+
+namespace cloudrp {
+
+class ColumnExtent {
+ public:
+  ColumnExtent() = default;
+  ColumnExtent(const ZSortedCloud& cloud, double cell_mm);
+
+  bool encloses(const Path& area, double z_bottom, double z_top, double rim) const;
+
+ private:
+  Eigen::Vector2d origin_{0, 0};
+  double cell_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<float> lo_, hi_;  // per cell; lo > hi: no point
+};
+
+}  // namespace cloudrp

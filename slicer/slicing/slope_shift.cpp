@@ -1,0 +1,23 @@
+#include "slicer/slicing/slope_shift.h"
+
+#include <cmath>
+
+namespace cloudrp {
+
+std::vector<Eigen::Vector2f> slope_shift(const std::vector<Eigen::Vector3f>& normals,
+                                         double min_horizontal, double max_shift) {
+  std::vector<Eigen::Vector2f> out(normals.size(), Eigen::Vector2f::Zero());
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const Eigen::Vector3d n = normals[i].cast<double>();
+    const Eigen::Vector2d h(n.x(), n.y());
+    const double nh = h.norm();
+    if (!(nh >= min_horizontal)) continue;
+    Eigen::Vector2d s = -n.z() * h / (nh * nh);
+    const double len = s.norm();
+    if (len > max_shift) s *= max_shift / len;
+    out[i] = s.cast<float>();
+  }
+  return out;
+}
+
+}  // namespace cloudrp

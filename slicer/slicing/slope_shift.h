@@ -1,0 +1,21 @@
+// slope_shift.h — how far a wall point moves, horizontally, when it slides along its
+// tangent plane to another height: the cross-section of a sloped surface at height z_m
+// passes through p_xy + (z_m − p_z) · shift(p).
+//
+// For a unit normal n with horizontal part n_h (|n_h| > 0): shift = −n_z · n_h / |n_h|²
+// (mm per mm of height; independent of the normal's sign). A wall at slope θ from the
+// vertical moves tan θ per mm. Near-horizontal surfaces (|n_h| < min_horizontal) get 0:
+// they are caps' business, not walls'; the shift is capped at max_shift per mm, so a
+// normal that is wrong (a block straddling an edge) cannot throw a point far.
+// Input: unit normals (zero vector: unknown → 0); output per point, mm/mm.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace cloudrp {
+
+std::vector<Eigen::Vector2f> slope_shift(const std::vector<Eigen::Vector3f>& normals,
+                                         double min_horizontal = 0.3, double max_shift = 2.0);
+
+}  // namespace cloudrp
