@@ -59,6 +59,13 @@ const ScanSurface::Plane& ScanSurface::plane(std::size_t i) const {
   return planes_[i];
 }
 
+Eigen::Vector3d ScanSurface::nearest(const Eigen::Vector3d& q) const {
+  std::size_t i = 0;
+  double d2 = 0;
+  tree_.knn(q.data(), 1, &i, &d2);
+  return points_.row(static_cast<Eigen::Index>(i)).transpose();
+}
+
 double ScanSurface::distance(const Eigen::Vector3d& q) const {
   if (size() == 0) return std::numeric_limits<double>::infinity();
   std::size_t i = 0;

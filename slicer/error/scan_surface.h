@@ -50,6 +50,8 @@ class ScanSurface {
   // Distance (mm) from q to the scanned surface (see the model above); +inf for an
   // empty cloud.
   double distance(const Eigen::Vector3d& q) const;
+  // The cloud point nearest to q (the cloud must not be empty).
+  Eigen::Vector3d nearest(const Eigen::Vector3d& q) const;
 
  private:
   struct Plane {

@@ -77,6 +77,15 @@ Paths drop_slivers(const Paths& region, double width_mm) {
   return dropped ? region_union(kept, {}) : region;
 }
 
+Paths offset_region(const Paths& region, double delta_mm) {
+  if (region.empty() || delta_mm == 0.0) return region;
+  ClipperLib::ClipperOffset off(2.0, 1e-3 * kCoordPerMm);  // arcs to within 1 µm
+  off.AddPaths(to_clipper(region), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths out;
+  off.Execute(out, delta_mm * kCoordPerMm);
+  return region_union(from_clipper(out), {});
+}
+
 Paths separate_touching(const Paths& region, double delta_mm) {
   if (region.empty()) return region;
   const double d = delta_mm * kCoordPerMm;

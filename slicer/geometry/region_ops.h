@@ -23,6 +23,10 @@ Paths separate_touching(const Paths& region, double delta_mm = 5e-4);
 // sliver hole no hole — and the rest cleaned again (a hole whose outer loop went goes too).
 Paths drop_slivers(const Paths& region, double width_mm);
 
+// The region grown (delta > 0) or shrunk (delta < 0) by |delta_mm|: outer loops move
+// outward, holes inward; miter joins (limit 2), so corners stay corners.
+Paths offset_region(const Paths& region, double delta_mm);
+
 // Sort contours by their lowest-left vertex (the deterministic order used everywhere).
 void sort_contours(Paths& contours);
 

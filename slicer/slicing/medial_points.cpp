@@ -78,7 +78,10 @@ Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
     if (prm.slope_shift.empty()) {
       pts.push_back(cloud.xy(i));
     } else {
-      pts.push_back(cloud.xy(i) + (zm - cloud.z(i)) * prm.slope_shift[i].cast<double>());
+      Eigen::Vector2d move = (zm - cloud.z(i)) * prm.slope_shift[i].cast<double>();
+      const double len = move.norm();
+      if (prm.max_move > 0 && len > prm.max_move) move *= prm.max_move / len;
+      pts.push_back(cloud.xy(i) + move);
     }
     idx.push_back(i);
   };

@@ -49,6 +49,7 @@ struct HalfSlabParams {
   // points project to where the surface crosses the mid-plane, not where it is at their
   // own height: the band of a sloped wall shrinks to its noise (see slope_shift.h).
   std::span<const Eigen::Vector2f> slope_shift;
+  double max_move = 0.0;    // cap on a point's slope move, mm (0: none)
 };
 
 struct HalfSlabs {

@@ -46,17 +46,20 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // k-d tree over the whole cloud, single-threaded, so worth overlapping).
   std::optional<ZSortedCloud> sorted_storage;
   std::vector<Eigen::Vector3f> normals;
+  std::vector<float> variation;
   tbb::parallel_invoke([&] { sorted_storage.emplace(res.build_points); },
-                       [&] { normals = surface_normals(res.build_points, params.tol); },
+                       [&] { normals = surface_normals(res.build_points, params.tol, &variation); },
                        [&] { res.spacing = point_spacing(res.build_points); });
   const ZSortedCloud& sorted = *sorted_storage;
   std::vector<std::uint8_t> flat(sorted.size());
   std::vector<Eigen::Vector3f> sorted_normals(sorted.size());
+  std::vector<float> sorted_variation(sorted.size());
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     sorted_normals[i] = normals[sorted.original_index(i)];
+    sorted_variation[i] = variation[sorted.original_index(i)];
     flat[i] = std::fabs(static_cast<double>(sorted_normals[i].z())) >= params.flat_nz ? 1 : 0;
   }
-  const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals);
+  const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals, sorted_variation);
   res.times.sort_s = seconds_since(t0);
 
   ThicknessSearchParams tp;

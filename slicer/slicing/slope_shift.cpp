@@ -5,9 +5,11 @@
 namespace cloudrp {
 
 std::vector<Eigen::Vector2f> slope_shift(const std::vector<Eigen::Vector3f>& normals,
+                                         const std::vector<float>& variation, double max_variation,
                                          double min_horizontal, double max_shift) {
   std::vector<Eigen::Vector2f> out(normals.size(), Eigen::Vector2f::Zero());
   for (std::size_t i = 0; i < normals.size(); ++i) {
+    if (i < variation.size() && !(static_cast<double>(variation[i]) <= max_variation)) continue;
     const Eigen::Vector3d n = normals[i].cast<double>();
     const Eigen::Vector2d h(n.x(), n.y());
     const double nh = h.norm();

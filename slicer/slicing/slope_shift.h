@@ -5,9 +5,11 @@
 // For a unit normal n with horizontal part n_h (|n_h| > 0): shift = −n_z · n_h / |n_h|²
 // (mm per mm of height; independent of the normal's sign). A wall at slope θ from the
 // vertical moves tan θ per mm. Near-horizontal surfaces (|n_h| < min_horizontal) get 0:
-// they are caps' business, not walls'; the shift is capped at max_shift per mm, so a
-// normal that is wrong (a block straddling an edge) cannot throw a point far.
-// Input: unit normals (zero vector: unknown → 0); output per point, mm/mm.
+// they are caps' business, not walls'; so do points whose normal is a blend across an
+// edge or corner (surface variation above max_variation), where no tangent plane
+// continues; the shift is capped at max_shift per mm (and the caller caps the move).
+// Input: unit normals (zero vector: unknown → 0) and their surface variation (may be
+// empty); output per point, mm/mm.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,6 +18,8 @@
 namespace cloudrp {
 
 std::vector<Eigen::Vector2f> slope_shift(const std::vector<Eigen::Vector3f>& normals,
-                                         double min_horizontal = 0.3, double max_shift = 2.0);
+                                         const std::vector<float>& variation,
+                                         double max_variation = 0.05, double min_horizontal = 0.3,
+                                         double max_shift = 2.0);
 
 }  // namespace cloudrp

@@ -40,8 +40,9 @@ std::vector<float> surface_slope(const CloudPoints& pts, double h) {
   return out;
 }
 
-std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h) {
+std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h, std::vector<float>* variation) {
   const std::size_t n = static_cast<std::size_t>(pts.rows());
+  if (variation) variation->assign(n, 1.0f);
   std::vector<Eigen::Vector3f> out(n, Eigen::Vector3f::Zero());
   if (n == 0) return out;
   const Eigen::Vector3d lo = pts.colwise().minCoeff().transpose();
@@ -80,6 +81,7 @@ std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h) {
 
   // Per voxel: the normal of its 3×3×3 block.
   std::vector<Eigen::Vector3f> vnz(vkey.size(), Eigen::Vector3f::Zero());
+  std::vector<float> vvar(vkey.size(), 1.0f);
   tbb::parallel_for(std::size_t{0}, vkey.size(), [&](std::size_t v) {
     const std::uint64_t k = vkey[v];
     const std::int64_t ix = static_cast<std::int64_t>(k >> 42), iy = static_cast<std::int64_t>((k >> 21) & 0x1FFFFF),
@@ -103,8 +105,12 @@ std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h) {
     Eigen::Vector3d nrm = es.eigenvectors().col(0).normalized();
     if (nrm.z() < 0 || (nrm.z() == 0 && (nrm.y() < 0 || (nrm.y() == 0 && nrm.x() < 0)))) nrm = -nrm;
     vnz[v] = nrm.cast<float>();
+    const double total = es.eigenvalues().sum();
+    vvar[v] = total > 0 ? static_cast<float>(es.eigenvalues()(0) / total) : 1.0f;
   });
   for (std::size_t i = 0; i < n; ++i) out[i] = vnz[voxel_of[i]];
+  if (variation)
+    for (std::size_t i = 0; i < n; ++i) (*variation)[i] = vvar[voxel_of[i]];
   return out;
 }
 

@@ -25,7 +25,10 @@ namespace cloudrp {
 std::vector<float> surface_slope(const CloudPoints& build_points, double scale_mm);
 
 // The unit normals themselves, by the same estimate, unoriented (sign chosen so that
-// n_z >= 0); zero where a block has fewer than 4 points.
-std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& build_points, double scale_mm);
+// n_z >= 0); zero where a block has fewer than 4 points. `variation` (optional) gets the
+// block's surface variation λ0 / (λ0+λ1+λ2): near 0 on a plane, large across an edge or
+// a corner, where the normal is a blend of two faces' (1 where unknown).
+std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& build_points, double scale_mm,
+                                             std::vector<float>* variation = nullptr);
 
 }  // namespace cloudrp

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 
 namespace cloudrp {
@@ -217,6 +218,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   hp.flat = flat_;
   hp.max_wall_points = p_.max_wall_points;
   hp.slope_shift = p_.slope_shift;
+  hp.max_move = 2.0 * p_.tol;
   HalfSlabs slab;
   Paths walls;
   // Walls first; then only the flat points the walls leave unheld make demands on caps.
@@ -243,22 +245,59 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   if (!contour_problems(c.contours, 1).empty()) c.contours = separate_touching(c.contours);
   c.contours = fill_enclosed_holes(c.contours, zt, c.top);
   if (p_.sliver_width > 0) c.contours = drop_slivers(c.contours, p_.sliver_width);
-  const RegionIndex region(c.contours);
   // A slab that holds points holds material: a layer left empty between two others
   // would leave a gap in the solid (a floating tip above it) even where every point is
   // near some cap. Only the top layer may end up empty (slice_cloud drops it).
   std::size_t failed_at = 0;
-  c.ok = (!c.contours.empty() || slab.points == 0 || c.top) &&
-         holds(zt, c.top, strict, {zt, &region}, c.pending, failed_at);
-  // The other half: the candidate's own surface near the scanned one.
-  if (c.ok && p_.scan) {
+  // The direction a failed judgement asks the wall to move: +1 grow, -1 shrink, 0 none
+  // (no region to move). A point beyond ε inside the region: the wall runs outside the
+  // surface there, shrink; outside: grow. A part sample beyond ε whose nearest scanned
+  // point lies inside the region: shrink; outside: grow.
+  int direction = 0;
+  auto judge = [&](const Paths& contours, const RegionIndex& region) {
+    c.part = {};
+    direction = 0;
+    if (!(!contours.empty() || slab.points == 0 || c.top)) return false;
+    if (!holds(zt, c.top, strict, {zt, &region}, c.pending, failed_at)) {
+      direction = region.contains(cloud_.xy(failed_at)) ? -1 : 1;
+      return false;
+    }
+    if (!p_.scan) return true;
+    // The other half: the candidate's own surface near the scanned one.
     PartSurfaceParams sp;
     sp.tol = p_.tol;
     sp.stop_at_first = true;
     static const Paths kNone;
-    c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), c.contours, z_, zt,
-                                 c.top, *p_.scan, sp);
-    c.ok = c.part.all().holds(p_.tol);
+    c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), contours, z_, zt, c.top,
+                                 *p_.scan, sp);
+    if (c.part.all().holds(p_.tol)) return true;
+    if (!c.part.walls.holds(p_.tol)) {
+      const Eigen::Vector3d s = p_.scan->nearest(c.part.walls.where);
+      direction = region.contains({s.x(), s.y()}) ? -1 : 1;
+    }
+    return false;
+  };
+  auto region = std::make_unique<RegionIndex>(c.contours);
+  c.ok = judge(c.contours, *region);
+  // A wall at the surface's mid-height crossing is not the best wall over a curved slab
+  // (a sphere's slab near its equator bulges past it): where a wall is what fails, move
+  // it the way the failure asks, by ε/4 then ε/2, and judge again.
+  if (!c.ok && direction != 0 && !c.contours.empty()) {
+    const double sign = direction;
+    const Paths unmoved = c.contours;
+    for (const double f : {0.25, 0.5}) {
+      Paths moved = offset_region(unmoved, sign * f * p_.tol);
+      if (p_.sliver_width > 0) moved = drop_slivers(moved, p_.sliver_width);
+      auto moved_region = std::make_unique<RegionIndex>(moved);
+      if (judge(moved, *moved_region)) {
+        c.contours = std::move(moved);
+        region = std::move(moved_region);
+        c.ok = true;
+        break;
+      }
+      if (direction != sign) break;  // overshot: the other half now fails the other way
+    }
+    if (!c.ok) c.ok = judge(c.contours, *region);  // the figures of the unmoved walls
   }
   if (trace_) {
     const SurfacePatchError pe = c.part.all();
@@ -271,7 +310,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
                           pe.where.z());
     if (!c.ok && !c.contours.empty() && pe.holds(p_.tol)) {
       const Eigen::Vector3d q = cloud_.xyz(failed_at);
-      const LayeredSolid::ExtraLayer layer{zt, &region};
+      const LayeredSolid::ExtraLayer layer{zt, region.get()};
       line += fmt::format(" at ({:.3f} {:.3f} {:.3f}) d={:.4f} flat={:d}", q.x(), q.y(), q.z(),
                           solid_.distance(q, {solid_.size(), c.top}, 0.0, &layer),
                           !flat_.empty() && flat_[failed_at]);
