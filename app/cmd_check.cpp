@@ -95,10 +95,11 @@ int run_check(const CheckOptions& o) {
                stack.size(), err.points, err.outside, err.max_3d, err.max_2d, err.over_tol, o.tol,
                invalid.size());
     fmt::print("part -> scan: worst {:.4f} mm (layer {}, at {:.3f} {:.3f} {:.3f}); {:.2f}% of the part's "
-               "surface ({:.2f} mm²) beyond {} mm, in {} layers\n",
+               "surface ({:.2f} mm²) beyond {} mm, in {} layers; {:.2f} mm² faces openings of the scan "
+               "(no data there, not judged)\n",
                part.total.worst, part.worst_layer, part.total.where.x(), part.total.where.y(),
                part.total.where.z(), part.total.area > 0 ? 100.0 * part.total.area_over / part.total.area : 0.0,
-               part.total.area_over, o.tol, part.layers_over);
+               part.total.area_over, o.tol, part.layers_over, part.total.area_unscanned);
     for (const auto& p : invalid)
       fmt::print("  layer {}: {}\n", p["layer"].get<std::size_t>(), p["problem"].get<std::string>());
   }

@@ -25,6 +25,7 @@ void SurfacePatchError::merge(const SurfacePatchError& o) {
   }
   area += o.area;
   area_over += o.area_over;
+  area_unscanned += o.area_unscanned;
   samples += o.samples;
 }
 
@@ -98,9 +99,14 @@ void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, con
   const double ds = s1 - s0, dz = z1 - z0;
   const Eigen::Vector2d c2 = loop.at(0.5 * (s0 + s1));
   const Eigen::Vector3d q(c2.x(), c2.y(), 0.5 * (z0 + z1));
-  const double d = scan.distance(q);
+  const ScanSample smp = scan.sample(q);
+  const double d = smp.distance;
   const double radius = 0.5 * std::hypot(ds, dz);
   const bool finest = std::max(ds, dz) <= r.finest * (1.0 + 1e-9);
+  if (smp.unscanned && (finest || d > radius + r.finest)) {
+    e.area_unscanned += ds * dz;
+    return;
+  }
   if (d + radius <= r.refine_above || finest) {
     record(e, d, q, ds * dz, r);
     if (d > r.tol) stop.store(true, std::memory_order_relaxed);
@@ -133,7 +139,12 @@ void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double
   const Eigen::Vector3d q(c.x(), c.y(), z);
   const bool finest = h <= r.finest * (1.0 + 1e-9);
   if (finest && !inside) return;  // the part in the cap lies at its rim: measured on the wall
-  const double d = scan.distance(q);
+  const ScanSample smp = scan.sample(q);
+  const double d = smp.distance;
+  if (smp.unscanned && (finest || d > radius + r.finest)) {
+    if (inside) e.area_unscanned += h * h;
+    return;
+  }
   if (d + radius <= r.refine_above || finest) {
     if (inside) {
       record(e, d, q, h * h, r);

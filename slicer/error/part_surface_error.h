@@ -15,7 +15,10 @@
 // itself decides. So where the surface can be beyond ε it is sampled at `finest` (ε/4 by
 // default, as an inspector's sampling), and everywhere else it is certified within
 // `refine_above` (≤ ε) by the bound. Cap cells are sampled at their centres inside the
-// cap region; the rim of a cap is the end of a wall and is measured there. Approximate:
+// cap region; the rim of a cap is the end of a wall and is measured there. Surface that
+// faces an opening of the scan (scan_surface.h: beyond a boundary point's neighbourhood)
+// has nothing to be compared with: it is counted apart (area_unscanned) and reported, not
+// judged. Approximate:
 // the scanned surface is a model (see scan_surface.h), and a feature narrower than
 // `finest` between two samples can be missed.
 //
@@ -46,6 +49,7 @@ struct SurfacePatchError {
   Eigen::Vector3d where{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};  // of the worst
   double area = 0.0;       // surface sampled, mm²
   double area_over = 0.0;  // of which sampled beyond ε, mm²
+  double area_unscanned = 0.0;  // surface facing an opening of the scan (not in `area`), mm²
   std::size_t samples = 0;
 
   void merge(const SurfacePatchError& o);

@@ -1,6 +1,7 @@
 #include "slicer/error/scan_surface.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -40,6 +41,23 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   pl.normal = es.eigenvectors().col(0).normalized();
   pl.radius2 = d2[n - 1];
   pl.planar = sum > 0 && ev(0) / sum <= p_.max_variation;
+  // Boundary: the largest angular gap between the neighbours around p in the plane of
+  // the two larger principal directions.
+  const Eigen::Vector3d u = es.eigenvectors().col(2), v = es.eigenvectors().col(1);
+  std::vector<double> angles;
+  angles.reserve(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (idx[j] == i) continue;
+    const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - q;
+    if (d.squaredNorm() == 0) continue;
+    angles.push_back(std::atan2(d.dot(v), d.dot(u)));
+  }
+  if (angles.size() >= 2) {
+    std::sort(angles.begin(), angles.end());
+    double gap = angles.front() + 2.0 * M_PI - angles.back();
+    for (std::size_t j = 1; j < angles.size(); ++j) gap = std::max(gap, angles[j] - angles[j - 1]);
+    pl.boundary = gap > p_.boundary_gap;
+  }
   return pl;
 }
 
@@ -66,19 +84,29 @@ Eigen::Vector3d ScanSurface::nearest(const Eigen::Vector3d& q) const {
   return points_.row(static_cast<Eigen::Index>(i)).transpose();
 }
 
-double ScanSurface::distance(const Eigen::Vector3d& q) const {
-  if (size() == 0) return std::numeric_limits<double>::infinity();
+double ScanSurface::distance(const Eigen::Vector3d& q) const { return sample(q).distance; }
+
+ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
+  ScanSample s;
+  if (size() == 0) {
+    s.distance = std::numeric_limits<double>::infinity();
+    return s;
+  }
   std::size_t i = 0;
   double d2 = 0;
   tree_.knn(q.data(), 1, &i, &d2);
-  const double point_distance = std::sqrt(d2);
+  s.distance = std::sqrt(d2);
   const Plane& pl = plane(i);
-  if (!pl.planar) return point_distance;
+  if (d2 > pl.radius2 && pl.boundary) {
+    s.unscanned = true;
+    return s;
+  }
+  if (!pl.planar) return s;
   const Eigen::Vector3d v = q - pl.centre;
   const double along = pl.normal.dot(v);
   const double tangential2 = v.squaredNorm() - along * along;
-  if (tangential2 > pl.radius2) return point_distance;
-  return std::fabs(along);
+  if (tangential2 <= pl.radius2) s.distance = std::fabs(along);
+  return s;
 }
 
 }  // namespace cloudrp

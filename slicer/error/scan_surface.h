@@ -17,6 +17,16 @@
 // underestimates: a tilted plane across an edge would). Both are approximations of the
 // distance to the (unknown) surface and are documented as such in docs/slicing.md.
 //
+// Openings of the scan: a scan is often open (the face an object stood on, an occluded
+// patch, the thesis trihedron's open ring). A cloud point is on the scan's boundary
+// when its neighbours, seen in its tangent plane, leave an angular gap wider than
+// boundary_gap (the usual angle criterion). A query whose nearest point is a boundary
+// point and that lies beyond that point's neighbourhood faces no scan data at all:
+// sample() says so (`unscanned`), and the part → scan measure counts such surface apart
+// instead of calling it an error — the part must close an opening the scan left, and
+// nothing measured says where. A surface facing an interior point (a filled hole, a
+// missing half) is an error as usual.
+//
 // Planes are fitted lazily, on the first query that needs them, and cached; queries
 // are thread-safe and deterministic (the cached value does not depend on which thread
 // fitted it). The cloud must outlive the ScanSurface and must not change.
@@ -36,6 +46,12 @@ namespace cloudrp {
 struct ScanSurfaceParams {
   std::size_t k = 16;           // neighbours of a local plane
   double max_variation = 0.02;  // planarity limit λ0 / (λ0+λ1+λ2)
+  double boundary_gap = 1.5707963267948966;  // angular gap (rad) that marks a boundary point
+};
+
+struct ScanSample {
+  double distance = 0.0;   // mm
+  bool unscanned = false;  // beyond the scan's boundary: no data to compare with
 };
 
 class ScanSurface {
@@ -50,6 +66,8 @@ class ScanSurface {
   // Distance (mm) from q to the scanned surface (see the model above); +inf for an
   // empty cloud.
   double distance(const Eigen::Vector3d& q) const;
+  // The distance, and whether q faces an opening of the scan (see above).
+  ScanSample sample(const Eigen::Vector3d& q) const;
   // The cloud point nearest to q (the cloud must not be empty).
   Eigen::Vector3d nearest(const Eigen::Vector3d& q) const;
 
@@ -58,6 +76,7 @@ class ScanSurface {
     Eigen::Vector3d centre{0, 0, 0}, normal{0, 0, 1};
     double radius2 = 0.0;  // squared radius of the neighbourhood, mm²
     bool planar = false;
+    bool boundary = false;  // on the scan's boundary (angular gap)
   };
   Plane fit(std::size_t i) const;
   const Plane& plane(std::size_t i) const;

@@ -16,6 +16,7 @@ nlohmann::json patch_json(const SurfacePatchError& e) {
           {"where", where},
           {"area", e.area},
           {"area_over", e.area_over},
+          {"area_unscanned", e.area_unscanned},
           {"over_fraction", e.area > 0 ? e.area_over / e.area : 0.0}};
 }
 
@@ -87,6 +88,7 @@ nlohmann::json shape_error_totals_json(const LayerStack& stack, const ShapeError
     const bool part_ok = part->total.samples == 0 || part->total.worst <= tol;
     t["part_err_max"] = all["worst"];
     t["part_area_over"] = part->total.area_over;
+    t["part_area_unscanned"] = part->total.area_unscanned;
     t["part_over_fraction"] = all["over_fraction"];
     t["part_where"] = all["where"];
     t["part_worst_layer"] = part->worst_layer;

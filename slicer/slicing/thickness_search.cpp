@@ -226,16 +226,26 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   // it; a slab whose wall points are too sparse to trace (no loop at all) is traced again
   // from a window twice, then four times as tall: the walls continue above and below.
   // (Loops thinner than the sliver width count as none.)
-  for (double window = p_.contour_window;; window *= 2.0) {
-    const double widen = std::max(0.0, 0.5 * (window - c.t));
+  // Then, for a scan sampled more sparsely along its rings than the walk's radius (a
+  // sphere sampled in columns 0.1 mm apart, ε 0.06), the walk's radius twice, then four
+  // times as large.
+  struct Attempt {
+    double window, radius;
+  };
+  const double w0 = p_.contour_window;
+  for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4}}) {
+    const double widen = std::max(0.0, 0.5 * (a.window * w0 - c.t));
     hp.reach_below = std::min(widen, z_ - z_platform_);
     hp.reach_above = c.top ? 0.0 : widen;
-    slab = analyse_half_slabs(cloud_, z_, zt, c.top, hp);
-    LayerContours lc = build_layer_contours(slab, p_.contour);
+    if (a.radius == 1)  // a larger radius walks the last window again
+      slab = analyse_half_slabs(cloud_, z_, zt, c.top, hp);
+    LayerContourParams cp = p_.contour;
+    cp.sort_radius *= a.radius;
+    LayerContours lc = build_layer_contours(slab, cp);
     // Slivers are no walls: a ring of sparse points broken into specks is no loop.
     walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
     c.wall_fallback = lc.fallback;
-    if (!walls.empty() || slab.fit.empty() || window >= 4.0 * p_.contour_window) break;
+    if (!walls.empty() || slab.fit.empty()) break;
   }
   c.points = slab.points;
   const RegionIndex wall_region(walls);
@@ -264,8 +274,9 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     }
     if (!p_.scan) return true;
     // The other half: the candidate's own surface near the scanned one.
-    PartSurfaceParams sp;
-    sp.tol = p_.tol;
+    // Sampled exactly as the report samples it (so `check` finds what the search found),
+    // stopping at the first sample beyond ε.
+    PartSurfaceParams sp = report_surface_params(p_.tol);
     sp.stop_at_first = true;
     static const Paths kNone;
     c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), contours, z_, zt, c.top,
