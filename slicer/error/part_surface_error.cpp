@@ -254,7 +254,7 @@ PartSurfaceParams report_surface_params(double tol) {
   PartSurfaceParams p;
   p.tol = tol;
   p.finest = tol / 4.0;
-  p.refine_above = tol / 2.0;
+  p.refine_above = tol;
   return p;
 }
 

@@ -75,8 +75,12 @@ struct PartSurfaceError {
   std::size_t layers_over = 0;  // layers with some sampled surface beyond ε
 };
 
-// The sampling `check` and `slice` report with: finest ε/4, and every cell that can be
-// beyond ε/2 sampled at the finest, so a worst figure above ε/2 is measured, not bounded.
+// The sampling `check`, `slice` and the thickness search all use: finest ε/4, and every
+// cell that can be beyond ε sampled at the finest. So a worst figure above ε is measured
+// at the finest spacing; on a surface that holds, the figure is the largest sample taken
+// and every cell is certified within ε by the bound (the figure is then a lower bound of
+// the true worst, which is at most ε). The same sampling everywhere: `check` on the
+// written file judges each layer as the search did.
 PartSurfaceParams report_surface_params(double tol);
 
 PartSurfaceError measure_part_surface_error(const LayerStack& stack, const ScanSurface& scan,

@@ -55,8 +55,14 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   if (angles.size() >= 2) {
     std::sort(angles.begin(), angles.end());
     double gap = angles.front() + 2.0 * M_PI - angles.back();
-    for (std::size_t j = 1; j < angles.size(); ++j) gap = std::max(gap, angles[j] - angles[j - 1]);
+    double mid = angles.back() + 0.5 * gap;  // the gap's bisector
+    for (std::size_t j = 1; j < angles.size(); ++j)
+      if (angles[j] - angles[j - 1] > gap) {
+        gap = angles[j] - angles[j - 1];
+        mid = angles[j - 1] + 0.5 * gap;
+      }
     pl.boundary = gap > p_.boundary_gap;
+    pl.gap = std::cos(mid) * u + std::sin(mid) * v;
   }
   return pl;
 }
@@ -97,9 +103,15 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   tree_.knn(q.data(), 1, &i, &d2);
   s.distance = std::sqrt(d2);
   const Plane& pl = plane(i);
-  if (d2 > pl.radius2 && pl.boundary) {
-    s.unscanned = true;
-    return s;
+  // Past a boundary point, on the open side (not clearly behind it, toward its
+  // neighbours): beyond its neighbourhood, or beside its edge farther than noise.
+  if (pl.boundary) {
+    const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(i)).transpose();
+    const double len = v.norm();
+    if (len > 0 && v.dot(pl.gap) >= -0.5 * len && (d2 > pl.radius2 || v.dot(pl.gap) >= 0.5 * len)) {
+      s.unscanned = true;
+      return s;
+    }
   }
   if (!pl.planar) return s;
   const Eigen::Vector3d v = q - pl.centre;

@@ -21,7 +21,8 @@
 // patch, the thesis trihedron's open ring). A cloud point is on the scan's boundary
 // when its neighbours, seen in its tangent plane, leave an angular gap wider than
 // boundary_gap (the usual angle criterion). A query whose nearest point is a boundary
-// point and that lies beyond that point's neighbourhood faces no scan data at all:
+// point and that lies on the open side of it (not behind it, toward its neighbours),
+// beyond its neighbourhood or clearly past its edge, faces no scan data at all:
 // sample() says so (`unscanned`), and the part → scan measure counts such surface apart
 // instead of calling it an error — the part must close an opening the scan left, and
 // nothing measured says where. A surface facing an interior point (a filled hole, a
@@ -77,6 +78,7 @@ class ScanSurface {
     double radius2 = 0.0;  // squared radius of the neighbourhood, mm²
     bool planar = false;
     bool boundary = false;  // on the scan's boundary (angular gap)
+    Eigen::Vector3d gap{0, 0, 0};  // unit, in the tangent plane: toward the opening
   };
   Plane fit(std::size_t i) const;
   const Plane& plane(std::size_t i) const;
