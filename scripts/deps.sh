@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev
   nlohmann-json3-dev libtbb-dev libmodbus-dev libserialport-dev libgtest-dev libgmock-dev
   libbenchmark-dev libpolyclipping-dev
-  socat python3 python3-pymodbus mbpoll
+  socat python3 python3-pymodbus python3-serial-asyncio mbpoll
 )
 
 missing=()
