@@ -26,13 +26,13 @@
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
 #include "machine/build_plan.h"
-#include "machine/drop_platform_layer.h"
 #include "machine/identity_check.h"
 #include "machine/job_check.h"
 #include "machine/job_error.h"
 #include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
+#include "machine/layer_reading.h"
 #include "machine/spec_from_profile.h"
 #include "sim/sim_machine.h"
 #include "slicer/layers/read_cli.h"
@@ -106,12 +106,13 @@ std::string hms(double s) {
 }
 
 void print_plan(const machine::BuildPlan& p, const machine::MachineSpec& m, const LayerStack& job,
-                const std::string& job_file) {
+                const std::string& job_file, const machine::LayerReading& reading) {
   fmt::print("plan: {} for {} ({})\n", job_file, m.name,
              m.variable_thickness
                  ? fmt::format("variable thickness {}..{} mm{}", m.min_thickness_mm, m.max_thickness_mm,
                                m.thickness_step_mm > 0 ? fmt::format(", step {} mm", m.thickness_step_mm) : "")
                  : fmt::format("fixed thickness {} mm", m.fixed_thickness_mm));
+  fmt::print("  reading: {}\n", reading.describe());
   if (p.mode == machine::BuildPlan::Mode::resampled) {
     fmt::print("  {} layers: the {} job layers resampled into uniform {} mm layers, {} vertices\n",
                p.layers.size(), job.size(), m.fixed_thickness_mm, p.vertices);
@@ -204,14 +205,14 @@ int run_send(const SendOptions& o) {
   const config::MachineProfile profile = config::load_profile(o.profile);
   const machine::MachineSpec spec = machine::spec_from_profile(profile);
   LayerStack job = read_cli(o.job);
-  machine::drop_platform_layer(job);
+  const machine::LayerReading reading = machine::apply_layer_reading(job);
 
   // 1. Refuse, before connecting, what the machine cannot build.
   const auto problems = machine::job_check(job, spec, {o.profile});
   if (!problems.empty())
     throw JobError(JobError::Kind::refused, machine::describe_problems(problems, spec));
   const machine::BuildPlan plan = machine::build_plan(job, spec);
-  print_plan(plan, spec, job, o.job);
+  print_plan(plan, spec, job, o.job, reading);
   if (o.plan_only) return 0;
 
   // 2. The machine: an embedded simulator, or a link from the URI.

@@ -130,12 +130,18 @@ std::vector<JobProblem> job_check(const LayerStack& job, const MachineSpec& mach
     out.push_back({"the job has no layers", "slice the cloud again; an empty stack builds nothing"});
     return out;
   }
-  for (std::size_t i = 0; i < job.size(); ++i) {
-    if (job.thickness(i) > 0.0) continue;
+  // The first layer not above the one below it; layer 0 only if every later one is in
+  // order (a file starting at the platform is read by layer_reading.h when it can be:
+  // what is left wrong is further up, and that is what to name).
+  std::size_t bad = job.size();
+  for (std::size_t i = 1; i < job.size() && bad == job.size(); ++i)
+    if (!(job.thickness(i) > 0.0)) bad = i;
+  if (bad == job.size() && !(job.thickness(0) > 0.0)) bad = 0;
+  if (bad < job.size()) {
     out.push_back({fmt::format("layer {} (z {} mm) is not above {} (z {} mm); layers must be "
                                "in strictly ascending z, the first above the platform",
-                               i, job.layers[i].z_top, i == 0 ? "the platform" : "the layer below it",
-                               job.z_bottom(i)),
+                               bad, job.layers[bad].z_top, bad == 0 ? "the platform" : "the layer below it",
+                               job.z_bottom(bad)),
                    "the job file is damaged or was not written by a slicer: slice the cloud again"});
     return out;
   }
