@@ -25,6 +25,7 @@
 #include "drivers/in_process_link.h"
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
+#include "drivers/protocol/state_dir_lock.h"
 #include "machine/build_plan.h"
 #include "machine/identity_check.h"
 #include "machine/job_check.h"
@@ -215,7 +216,21 @@ int run_send(const SendOptions& o) {
   print_plan(plan, spec, job, o.job, reading);
   if (o.plan_only) return 0;
 
-  // 2. The machine: an embedded simulator, or a link from the URI.
+  // 2. One controller per state directory, for the whole run: a second send or --resume
+  // of a job there refuses at once, before it connects or reads the journal.
+  std::unique_ptr<protocol::StateDirLock> lock;
+  if (!o.dry_run) {
+    const fs::path dir = !o.state_dir.empty() ? fs::path(o.state_dir) : fs::path(o.job + ".state");
+    try {
+      lock = std::make_unique<protocol::StateDirLock>(dir, "cloudrp send " + o.job);
+    } catch (const protocol::StateDirBusy& e) {
+      throw JobError(JobError::Kind::other_job,
+                     fmt::format("the send state directory {}; two controllers on one job "
+                                 "would both send its layers", e.what()));
+    }
+  }
+
+  // 3. The machine: an embedded simulator, or a link from the URI.
   // Declared in this order so that they go in reverse: link, then machine, then its files.
   std::unique_ptr<TempDir> dry_state;
   std::unique_ptr<sim::SimMachine> sim;
@@ -232,7 +247,7 @@ int run_send(const SendOptions& o) {
     link = drivers::open_link(uri, {profile.timeouts.response_ms, profile.timeouts.retries});
   }
 
-  // 3. Probe: is it the machine the profile describes?
+  // 4. Probe: is it the machine the profile describes?
   {
     drivers::MachineClient probe(*link);
     const auto mismatch = machine::identity_check(spec, probe.identify(), o.profile);
@@ -242,7 +257,7 @@ int run_send(const SendOptions& o) {
                          machine::describe_problems(mismatch, spec));
   }
 
-  // 4. The journal.
+  // 5. The journal (the lock above makes its check-then-create safe).
   const fs::path state_dir = o.dry_run ? dry_state->path / "controller"
                              : !o.state_dir.empty() ? fs::path(o.state_dir)
                                                     : fs::path(o.job + ".state");
@@ -255,7 +270,7 @@ int run_send(const SendOptions& o) {
     return 0;
   }
 
-  // 5. Stream.
+  // 6. Stream.
   machine::RunnerOptions ro;
   ro.give_up_s = o.give_up_s;
   ro.clear_fault = o.resume;

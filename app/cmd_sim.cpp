@@ -1,12 +1,17 @@
 // cloudrp sim — the simulated RP machine, in the foreground until SIGINT/SIGTERM.
 // Its panel: SIGUSR1 presses pause, SIGUSR2 resume (SimMachine::panel_pause/resume);
 // each press prints one line saying what it did.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "app/command_registry.h"
@@ -30,14 +35,21 @@ struct SimCliOptions {
   std::vector<std::string> faults;
 };
 
+// Through a temporary of a unique name made exclusively, so two sims (or a stale name
+// left behind) never write into one file; then renamed over PATH.
 void write_ready_file(const std::string& path, const std::string& address) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << address << "\n";
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot write the ready file", path));
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot write the ready file: {}", path, std::strerror(errno)));
+  const std::string line = address + "\n";
+  const bool ok = ::fchmod(fd, 0644) == 0 &&
+                  ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  ::close(fd);
+  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("{}: cannot write the ready file: {}", path, std::strerror(err)));
   }
-  std::filesystem::rename(tmp, path);
 }
 
 int run_sim(const SimCliOptions& o) {

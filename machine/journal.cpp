@@ -1,9 +1,11 @@
 #include "machine/journal.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -148,16 +150,21 @@ Journal Journal::create(const std::filesystem::path& path, const JournalHeader& 
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   if (ec) throw FormatError(path.parent_path(), "cannot create the state directory: " + ec.message());
-  const std::filesystem::path tmp = path.string() + ".new";
-  const int wfd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (wfd < 0) throw FormatError(tmp, std::string("cannot write: ") + std::strerror(errno));
+  // A temporary of our own: unique name, created exclusively (mkostemp: O_CREAT|O_EXCL),
+  // so no other process's file, and nothing a stale name points to, is ever written.
+  std::string tmp_name = path.string() + ".new-XXXXXX";
+  const int wfd = ::mkostemp(tmp_name.data(), O_CLOEXEC);
+  const std::filesystem::path tmp = tmp_name;
+  if (wfd < 0) throw FormatError(path, std::string("cannot create a temporary file: ") + std::strerror(errno));
   const std::string line = header_line(header);
-  const bool ok = ::write(wfd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
+  const bool ok = ::fchmod(wfd, 0644) == 0 &&
+                  ::write(wfd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
                   ::fsync(wfd) == 0;
   ::close(wfd);
   if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
     ::unlink(tmp.c_str());
-    throw FormatError(path, std::string("cannot write the journal: ") + std::strerror(errno));
+    throw FormatError(path, std::string("cannot write the journal: ") + std::strerror(err));
   }
   fsync_dir(path.parent_path());
   JournalState s;

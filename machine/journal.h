@@ -57,7 +57,9 @@ JournalState read_journal(const std::filesystem::path& path);
 class Journal {
  public:
   // Start a journal for a new job, replacing any file at `path` atomically (creates the
-  // directory). Throws FormatError.
+  // directory): the header goes to a temporary of a unique name made exclusively
+  // (PATH.new-XXXXXX), fsync'd, renamed over PATH. Throws FormatError. The caller holds
+  // the state directory's lock (drivers/protocol/state_dir_lock.h) for the whole send.
   static Journal create(const std::filesystem::path& path, const JournalHeader& header);
   // Open an existing journal to go on appending (drops a torn tail). Throws FormatError.
   static Journal reopen(const std::filesystem::path& path);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -114,6 +115,12 @@ MachineStore::MachineStore(fs::path dir) : dir_(std::move(dir)) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) fail(dir_, "cannot create the state directory: " + ec.message());
+  try {
+    lock_ = std::make_unique<protocol::StateDirLock>(dir_, "cloudrp sim");
+  } catch (const protocol::StateDirBusy& e) {
+    throw std::runtime_error(fmt::format("the machine's state directory {}; a second machine "
+                                         "on it would rewrite the first one's job", e.what()));
+  }
   for (const char* legacy : {"commits.jsonl", "layers"})
     if (fs::exists(dir_ / legacy, ec))
       fail(dir_ / legacy, "state of an older cloudrp sim (one file per layer); this one keeps a "
@@ -135,22 +142,33 @@ fs::path MachineStore::journal_path(const StoredJob& job) const {
 }
 
 void MachineStore::atomic_write(const fs::path& file, const std::string& bytes) {
-  const fs::path tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(tmp, std::string("open: ") + std::strerror(errno));
+  // A temporary of a unique name, created exclusively (mkostemp): nothing left at a fixed
+  // name, or pointing from it, is ever written through.
+  std::string tmp_name = file.string() + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(tmp_name.data(), O_CLOEXEC);
+  const fs::path tmp = tmp_name;
+  if (fd < 0) fail(file, std::string("cannot create a temporary file: ") + std::strerror(errno));
+  auto give_up = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail(tmp, what + ": " + std::strerror(err));
+  };
   try {
     write_all(fd, tmp, bytes.data(), bytes.size());
   } catch (...) {
     ::close(fd);
+    ::unlink(tmp.c_str());
     throw;
   }
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    fail(tmp, std::string("fsync: ") + std::strerror(errno));
-  }
+  if (::fchmod(fd, 0644) != 0) give_up("fchmod");
+  if (::fsync(fd) != 0) give_up("fsync");
   ::close(fd);
-  if (::rename(tmp.c_str(), file.c_str()) != 0)
-    fail(file, std::string("rename: ") + std::strerror(errno));
+  if (::rename(tmp.c_str(), file.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(file, std::string("rename: ") + std::strerror(err));
+  }
   fsync_dir(file.parent_path());
 }
 

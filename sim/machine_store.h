@@ -32,12 +32,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "drivers/protocol/layer_payload.h"
 #include "drivers/protocol/register_map.h"
+#include "drivers/protocol/state_dir_lock.h"
 #include "sim/commit_journal.h"
 
 namespace cloudrp::sim {
@@ -70,8 +72,11 @@ struct LoadedState {
 
 class MachineStore {
  public:
-  // Creates the directory if needed; throws if it cannot be written, or if it holds the
-  // state of an older sim (commits.jsonl, layers/), which this one would misread.
+  // Creates the directory if needed and locks it (DIR/cloudrp.lock, state_dir_lock.h)
+  // for the store's lifetime, before anything in it is read or written: a second
+  // machine on the directory throws at once, naming the first one's pid. Throws if it
+  // cannot be written, or if it holds the state of an older sim (commits.jsonl,
+  // layers/), which this one would misread.
   explicit MachineStore(std::filesystem::path dir);
   ~MachineStore();
   MachineStore(const MachineStore&) = delete;
@@ -97,6 +102,7 @@ class MachineStore {
   void atomic_write(const std::filesystem::path& file, const std::string& bytes);
 
   std::filesystem::path dir_;
+  std::unique_ptr<protocol::StateDirLock> lock_;  // held for the store's lifetime
   int journal_fd_ = -1;
   std::uint64_t journal_job_ = 0;   // which job's journal journal_fd_ appends to
   std::uint32_t journal_run_ = 0;

@@ -142,3 +142,28 @@ TEST(JobId, SameContentSameIdAnyChangeAnother) {
   EXPECT_NE(job_id(a, "sim"), job_id(c, "sim"));
   EXPECT_EQ(from_hex(to_hex(job_id(a, "sim"))), job_id(a, "sim"));
 }
+
+TEST(Journal, CreateNeverWritesThroughAStaleTemporaryName) {
+  // A file at the old fixed temporary name (another controller's, or a link left there)
+  // is neither truncated nor written: create() makes a temporary of its own.
+  TempDir d;
+  const auto path = machine::journal_path(d.path, 0x1234);
+  std::filesystem::create_directories(d.path);
+  const auto victim = d.path / "precious.txt";
+  std::ofstream(victim) << "keep me\n";
+  std::filesystem::create_symlink(victim, path.string() + ".new");
+  {
+    Journal j = Journal::create(path, header(3));
+    j.confirm(0);
+  }
+  EXPECT_EQ(text_of(victim), "keep me\n");
+  EXPECT_FALSE(std::filesystem::is_symlink(path));
+  EXPECT_EQ(read_journal(path).confirmed_count, 1u);
+  // and no temporary of its own left behind
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(d.path)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 3u);  // the journal, the victim, the stale link
+}

@@ -239,7 +239,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   for (std::uint32_t i = 0; i < 10; ++i) c.send_layer(i, layers[i]);
   c.wait_for_completed(10, 30000);
   EXPECT_EQ(snapshot_inode(), before);  // ten commits and builds, no snapshot rewritten
-  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "job-000000000000002a-1.journal",
+  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "cloudrp.lock", "job-000000000000002a-1.journal",
                                                    "machine.json"}));
   // Every commit is in the journal with its payload: one record each.
   const auto bytes = read_file(d / "state" / "job-000000000000002a-1.journal");
@@ -251,7 +251,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   // A new run of the job replaces the journal.
   c.abort();
   c.begin_job(42, 7, 12);
-  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "job-000000000000002a-2.journal",
+  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "cloudrp.lock", "job-000000000000002a-2.journal",
                                                    "machine.json"}));
 }
 
