@@ -35,6 +35,7 @@
 #include "machine/journal.h"
 #include "machine/layer_reading.h"
 #include "machine/spec_from_profile.h"
+#include "machine/wire_check.h"
 #include "sim/sim_machine.h"
 #include "slicer/layers/read_cli.h"
 
@@ -213,6 +214,11 @@ int run_send(const SendOptions& o) {
   if (!problems.empty())
     throw JobError(JobError::Kind::refused, machine::describe_problems(problems, spec));
   const machine::BuildPlan plan = machine::build_plan(job, spec);
+  // What would fail in the middle of the build, as far as known without the machine:
+  // content the link cannot carry, the wire's range, each layer's z in the envelope.
+  const auto unsendable = machine::wire_check(plan, spec, 0);
+  if (!unsendable.empty())
+    throw JobError(JobError::Kind::refused, machine::describe_problems(unsendable, spec));
   print_plan(plan, spec, job, o.job, reading);
   if (o.plan_only) return 0;
 
@@ -255,6 +261,11 @@ int run_send(const SendOptions& o) {
       throw JobError(JobError::Kind::refused,
                      fmt::format("{} is not the machine {} describes: ", link->describe(), o.profile) +
                          machine::describe_problems(mismatch, spec));
+    // And the machine's own limit on a layer's size, before the first layer goes.
+    const auto too_large = machine::wire_check(plan, spec, probe.status().max_layer_words);
+    if (!too_large.empty())
+      throw JobError(JobError::Kind::refused,
+                     fmt::format("{}: ", link->describe()) + machine::describe_problems(too_large, spec));
   }
 
   // 5. The journal (the lock above makes its check-then-create safe).

@@ -32,6 +32,7 @@ struct SimCliOptions {
   std::string ready_file;
   int layer_time_ms = 200;
   int queue = 8;
+  std::uint32_t max_layer_words = protocol::kMaxLayerWords;
   std::vector<std::string> faults;
 };
 
@@ -76,6 +77,7 @@ int run_sim(const SimCliOptions& o) {
   so.state_dir = o.state_dir;
   so.layer_time_ms = o.layer_time_ms;
   so.queue_capacity = static_cast<std::uint16_t>(o.queue);
+  so.max_layer_words = o.max_layer_words;
   so.error_at = plan.error_at;
   so.error_code = plan.error_code;
   so.power_loss_at = plan.power_loss_at;
@@ -130,6 +132,9 @@ CLOUDRP_COMMAND(sim, 80, "Run the simulated RP machine (Modbus TCP/RTU or serial
                       ->check(CLI::Range(0, 3600000))->capture_default_str();
                   sub.add_option("--queue", o->queue, "Layers the machine holds ahead of the build")
                       ->check(CLI::Range(1, 1000))->capture_default_str();
+                  sub.add_option("--max-layer-words", o->max_layer_words,
+                                 "Largest layer payload the machine takes, words (4 per vertex)")
+                      ->check(CLI::Range(16u, protocol::kMaxLayerWords))->capture_default_str();
                   sub.add_option("--ready-file", o->ready_file,
                                  "Write the bound address here once serving");
                   sub.add_option("--fault", o->faults,

@@ -174,7 +174,7 @@ std::vector<std::uint16_t> SimMachine::image(std::uint64_t client) const {
   protocol::put_u32(&w[reg::building], building_now_ ? completed_ : protocol::kNone32);
   w[reg::queue_depth] = static_cast<std::uint16_t>(queue_.size());
   w[reg::queue_capacity] = options_.queue_capacity;
-  protocol::put_u32(&w[reg::max_layer_words], protocol::kMaxLayerWords);
+  protocol::put_u32(&w[reg::max_layer_words], max_words());
   w[reg::chunk_words] = protocol::kChunkData;
   const auto it = results_.find(client);
   const ClientResult r = it == results_.end() ? ClientResult{} : it->second;
@@ -314,8 +314,8 @@ SimMachine::Outcome SimMachine::chunk(std::span<const std::uint16_t> w) {
     return {Result::chunk_gap, 0};
   }
   if (offset > staged_.size()) return {Result::chunk_gap, static_cast<std::uint32_t>(staged_.size())};
-  if (std::uint64_t{offset} + data.size() > protocol::kMaxLayerWords)
-    return {Result::too_large, protocol::kMaxLayerWords};
+  if (std::uint64_t{offset} + data.size() > max_words())
+    return {Result::too_large, max_words()};
   if (offset + data.size() > staged_.size()) staged_.resize(offset + data.size());
   std::copy(data.begin(), data.end(), staged_.begin() + offset);
   return {Result::ok, 0};
@@ -354,7 +354,7 @@ SimMachine::Outcome SimMachine::commit(std::uint64_t owner, std::uint32_t index,
   if (state_ == MachineState::fault) return {Result::faulted, static_cast<std::uint32_t>(error_)};
   if (index != next) return {Result::out_of_sequence, next};
   if (index >= job_->layer_count) return {Result::beyond_job, job_->layer_count};
-  if (words > protocol::kMaxLayerWords) return {Result::too_large, protocol::kMaxLayerWords};
+  if (words > max_words()) return {Result::too_large, max_words()};
   if (staged_index_ != index || staged_.size() != words)
     return {Result::length_mismatch,
             staged_index_ == index ? static_cast<std::uint32_t>(staged_.size()) : 0};

@@ -54,6 +54,9 @@ struct SimOptions {
   std::uint16_t error_code = 1;      // the MachineError raised then
   std::int64_t power_loss_at = -1;   // SIGKILL self after this many layers built
   bool fault_injection = false;      // sets capability bit 14
+  // Largest layer payload taken, words (status register max_layer_words); at most
+  // protocol::kMaxLayerWords. A smaller one plays a machine with less memory.
+  std::uint32_t max_layer_words = protocol::kMaxLayerWords;
   // Called (under the machine's lock) for every commit accepted (not for duplicates).
   std::function<void()> on_commit;
 };
@@ -93,6 +96,11 @@ class SimMachine final : public protocol::RegisterDevice {
   void stop();
 
  private:
+  std::uint32_t max_words() const {
+    return options_.max_layer_words > 0 && options_.max_layer_words < protocol::kMaxLayerWords
+               ? options_.max_layer_words
+               : protocol::kMaxLayerWords;
+  }
   struct ClientResult {
     protocol::Result result = protocol::Result::ok;
     std::uint32_t detail = 0;
