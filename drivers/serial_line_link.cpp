@@ -140,12 +140,14 @@ class SerialLineLink final : public Link {
   }
 
   bool sync(int retries, std::string* why) {
-    const std::uint32_t nonce = static_cast<std::uint32_t>(rng_()) | 1u;
-    sl::Request s;
-    s.kind = sl::Request::Kind::sync;
-    s.nonce = nonce;
-    const std::string line = sl::format_request(s);
     for (int attempt = 0; attempt <= retries; ++attempt) {
+      // A fresh nonce per attempt: the device refuses one it synced with before (a stale
+      // copy must not rewind it), and an attempt whose answer was lost may have been one.
+      const std::uint32_t nonce = static_cast<std::uint32_t>(rng_()) | 1u;
+      sl::Request s;
+      s.kind = sl::Request::Kind::sync;
+      s.nonce = nonce;
+      const std::string line = sl::format_request(s);
       flush_input();
       send(line);
       const auto deadline = Clock::now() + std::chrono::milliseconds(options_.response_timeout_ms);

@@ -1,5 +1,7 @@
 #include "drivers/protocol/serial_line.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -200,6 +202,15 @@ std::string SerialLineDevice::handle_line(std::string_view line, bool overlong) 
   if (!req) return resend();
   if (req->kind == Request::Kind::sync) {
     if (!synced_ || req->nonce != nonce_) {
+      // A nonce this device synced with before is a stale copy of an old sync: executing
+      // it would rewind the numbering and let old lines run again. Refused like any line
+      // out of place; the host picks a fresh nonce and syncs again.
+      if (std::find(old_nonces_.begin(), old_nonces_.end(), req->nonce) != old_nonces_.end())
+        return resend();
+      if (synced_) {
+        old_nonces_.push_back(nonce_);
+        if (old_nonces_.size() > kNonceHistory) old_nonces_.pop_front();
+      }
       synced_ = true;
       nonce_ = req->nonce;
       last_ = 0;

@@ -17,11 +17,15 @@
 // executes line N only if N == last executed + 1; a repeat of the last line, byte for
 // byte, gets the cached reply without executing again; anything else gets "rs N<last+1>".
 // The host (drivers/serial_line_link) sends one line at a time and never advances until
-// it holds a valid reply for N. A sync resets numbering only for a new nonce, so a stale
-// copy of an old sync cannot rewind the device.
+// it holds a valid reply for N. A sync resets numbering only for a nonce the device has
+// not synced with before: a repeat of the current sync is answered without a reset, a
+// stale copy of an older one (the device remembers the last kNonceHistory) gets
+// "rs N<last+1>" and changes nothing, so it cannot rewind the device. The host picks a
+// fresh random nonce for every sync attempt.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <span>
@@ -34,6 +38,7 @@
 namespace cloudrp::protocol::serial_line {
 
 inline constexpr std::size_t kMaxLine = 1024;  // bytes, newline excluded
+inline constexpr std::size_t kNonceHistory = 4096;  // earlier sync nonces a device refuses
 
 struct Request {
   enum class Kind { read, write, sync };
@@ -99,6 +104,7 @@ class SerialLineDevice {
   std::string last_reply_;        // its reply, sent again for a repeat
   bool synced_ = false;
   std::uint32_t nonce_ = 0;       // of the last sync
+  std::deque<std::uint32_t> old_nonces_;  // of the syncs before it, newest last
   std::uint64_t executed_ = 0;
 };
 

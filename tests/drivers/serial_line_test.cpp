@@ -199,5 +199,48 @@ TEST(SerialLine, RandomNoiseNeverExecutes) {
   EXPECT_EQ(dev.reads + dev.writes, 0);
 }
 
+TEST(SerialLine, AStaleCopyOfAnOlderSyncCannotRewindTheNumbering) {
+  // Host A syncs (nonce 21) and sends line 1; host B (a reopen) syncs (nonce 22) and sends
+  // its line 1. A copy of A's sync, delayed on the wire, then arrives, followed by a copy
+  // of B's line 1: if the old sync rewound the device, that line would run a second time.
+  CountingDevice dev;
+  SerialLineDevice d(dev, 1);
+  Request a;
+  a.kind = Request::Kind::sync;
+  a.nonce = 21;
+  Request b = a;
+  b.nonce = 22;
+  const std::string sync_a = strip(format_request(a)), sync_b = strip(format_request(b));
+  EXPECT_EQ(parse_reply(strip(d.handle_line(sync_a)))->kind, Reply::Kind::sync);
+  d.handle_line(strip(format_request(write_req(1, 10, {1}))));
+  EXPECT_EQ(parse_reply(strip(d.handle_line(sync_b)))->kind, Reply::Kind::sync);
+  const std::string b1 = strip(format_request(write_req(1, 11, {1})));
+  d.handle_line(b1);
+  const std::uint64_t executed = d.executed_count();
+  ASSERT_EQ(executed, 2u);
+
+  const auto stale = parse_reply(strip(d.handle_line(sync_a)));
+  ASSERT_TRUE(stale.has_value());
+  EXPECT_EQ(stale->kind, Reply::Kind::resend) << "the old sync was taken";
+  EXPECT_EQ(stale->seq, 2u);  // the device still wants B's line 2
+  EXPECT_EQ(d.last_executed(), 1u);
+  d.handle_line(b1);  // the delayed copy of B's line 1: the cached reply, not run again
+  EXPECT_EQ(d.executed_count(), executed);
+  EXPECT_EQ(dev.regs[11], 1);
+  // B's own sync, repeated, still does not reset; a new nonce does.
+  EXPECT_EQ(parse_reply(strip(d.handle_line(sync_b)))->kind, Reply::Kind::sync);
+  EXPECT_EQ(d.last_executed(), 1u);
+  Request c = a;
+  c.nonce = 23;
+  EXPECT_EQ(parse_reply(strip(d.handle_line(strip(format_request(c)))))->kind, Reply::Kind::sync);
+  EXPECT_EQ(d.last_executed(), 0u);
+  // and then neither old one rewinds it
+  d.handle_line(strip(format_request(write_req(1, 12, {1}))));
+  for (const std::string* old : {&sync_a, &sync_b}) {
+    EXPECT_EQ(parse_reply(strip(d.handle_line(*old)))->kind, Reply::Kind::resend);
+    EXPECT_EQ(d.last_executed(), 1u);
+  }
+}
+
 }  // namespace
 }  // namespace cloudrp::protocol::serial_line
