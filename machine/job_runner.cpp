@@ -49,7 +49,7 @@ class Runner {
   Runner(drivers::Link& link, const BuildPlan& plan, Journal& journal, const RunnerOptions& o,
          const RunnerHooks& h)
       : link_(link), plan_(plan), journal_(journal), o_(o), h_(h),
-        n_(journal.state().header.layer_count) {
+        n_(journal.state().header.layer_count), begun_before_(journal.state().begun) {
     if (n_ != plan.layers.size())
       throw JobError(JobError::Kind::inconsistent,
                      fmt::format("the journal {} is for {} layers, the plan has {}: it belongs to "
@@ -208,6 +208,17 @@ class Runner {
                                  "clear the platform and send again (without --resume) to build "
                                  "it anew", o_.machine_name, st.layers_completed, n_));
     }
+    // The journal lags the machine by up to one acknowledgement: with no confirmation in
+    // it, a machine that took layer 0 (its ack lost) and then lost the job looks like one
+    // never told. The intent record tells them apart: once begin_job may have reached the
+    // machine (an earlier run wrote the intent, or this run's begin was acknowledged), a
+    // machine without the job is not given it again.
+    if (!held && js.confirmed_count == 0 && (begun_before_ || begin_acked_))
+      inconsistent(fmt::format("the journal records that this controller began the job on the "
+                               "machine, but the machine has no record of it (it reports {}, job "
+                               "{}): it lost its state or was given another job since, and may "
+                               "have built a layer whose acknowledgement was lost",
+                               protocol::to_string(st.state), to_hex(st.job_id)));
     if (!held && js.confirmed_count > 0)
       inconsistent(fmt::format("the journal records {} layers (up to layer {}) confirmed by the "
                                "machine, but the machine has no record of this job (it reports "
@@ -223,7 +234,9 @@ class Runner {
       notice("the machine had already built every layer of this job");
       return true;
     }
+    journal_.note_begin();  // durable before the first command that changes the machine
     const drivers::JobStart start = client_->begin_job(job_id(), owner(), static_cast<std::uint32_t>(n_));
+    begin_acked_ = true;
     st = start.status;
     reconcile(st);
     note_built(st.layers_completed);
@@ -417,6 +430,8 @@ class Runner {
   const RunnerOptions& o_;
   const RunnerHooks& h_;
   const std::size_t n_;
+  const bool begun_before_;     // the journal held the intent record when this run began
+  bool begin_acked_ = false;    // this run's begin_job was answered
   std::unique_ptr<drivers::MachineClient> client_;
   bool attached_ = false;
   bool first_attach_ = true;    // the options' --resume permissions apply here only

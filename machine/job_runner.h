@@ -14,7 +14,12 @@
 //     last committed index is the ground truth of what it holds. Layers it holds that
 //     the journal lacks (the confirmation was lost in a crash) are added to the journal;
 //     a journal confirmation the machine does not hold, or a last committed layer
-//     whose CRC is not the plan's, is JobError(inconsistent) and nothing is sent.
+//     whose CRC is not the plan's, is JobError(inconsistent) and nothing is sent. So is
+//     a machine without the job when the journal's intent record says begin_job may
+//     have reached it (journal.h): the journal lags the machine by one acknowledgement,
+//     so "no confirmation" does not mean "nothing built". The intent record is written
+//     and fsync'd before the first begin_job; a journal without it told the machine
+//     nothing, and the job is begun.
 //   - a paused job is resumed by the runner only when the machine says it paused
 //     because it restarted (register 44, pause cause `restart`: a power cut). Held for
 //     any other reason — at the machine's panel, by a pause command, after a cleared

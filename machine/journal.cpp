@@ -52,6 +52,9 @@ void apply(JournalState& s, const json& j) {
       s.confirmed[i] = true;
       ++s.confirmed_count;
     }
+  } else if (j.contains("intent")) {
+    if (j.at("intent").get<std::string>() != "begin") throw std::invalid_argument("unknown intent");
+    s.begun = true;
   } else if (j.contains("end")) {
     const std::string e = j.at("end").get<std::string>();
     if (e == "done") s.end = JournalState::End::done;
@@ -223,6 +226,12 @@ void Journal::confirm(std::size_t index) {
   append(json({{"confirmed", index}}).dump() + "\n");
   state_.confirmed[index] = true;
   ++state_.confirmed_count;
+}
+
+void Journal::note_begin() {
+  if (state_.begun) return;
+  append(json({{"intent", "begin"}}).dump() + "\n");
+  state_.begun = true;
 }
 
 void Journal::finish(JournalState::End end) {

@@ -3,6 +3,9 @@
 // One append-only file per job in the state dir (journal_path()), JSON lines:
 //   {"journal":"cloudrp-send","version":1,"job_id":"<16 hex>","owner":"<16 hex>",
 //    "layers":N,"job":"part.cli","profile":"p.yaml","machine":"NAME"}     header, first
+//   {"intent":"begin"}              the controller is about to begin the job on the machine:
+//                                   written (and fsync'd) before its first begin_job, so a
+//                                   journal without it never told the machine anything
 //   {"confirmed":I}                 machine layer I was confirmed committed by the machine
 //   {"end":"done"} | {"end":"aborted"}                   the job is over, either way
 // Every record is written with one write(2) and fsync'd before the call returns, so a
@@ -42,6 +45,7 @@ struct JournalState {
   std::vector<bool> confirmed;     // size layer_count; confirmed[i]: the machine confirmed i
   std::size_t confirmed_count = 0;
   End end = End::open;
+  bool begun = false;              // the intent record is there: begin_job may have reached the machine
   bool torn_tail = false;          // a torn last record was dropped
 
   // The first layer not confirmed (layer_count when all are).
@@ -77,6 +81,9 @@ class Journal {
   // Durable when it returns. Throws FormatError on a write error, std::out_of_range
   // for an index >= layer_count.
   void confirm(std::size_t index);
+  // Record the intent to begin the job on the machine (no-op if recorded). Durable when it
+  // returns; call it before the first command that changes the machine. Throws FormatError.
+  void note_begin();
   void finish(JournalState::End end);  // done or aborted
 
  private:

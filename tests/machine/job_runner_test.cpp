@@ -320,3 +320,78 @@ TEST(JobRunner, HoldsOtherThanARestartWaitForTheOperatorOrForResume) {
                                     "resuming at layer"));
   EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
 }
+
+TEST(JobRunner, AJobBegunWithNoConfirmationYetIsNotBegunAgainOnAMachineWithoutIt) {
+  // The journal lags the machine by one acknowledgement: a controller that began the job
+  // and died before any confirmation reached its journal may have had layer 0 built. A
+  // machine that then has no record of the job (it lost its state) is not given it again.
+  Bench b;
+  {
+    auto m = b.machine("m1");
+    auto link = drivers::open_in_process_link(*m);
+    Journal j = b.new_journal();
+    RunnerHooks h;
+    h.poll = [] { return OperatorRequest::pause; };  // stop right after begin_job, before layer 0
+    const RunResult r = run_job(*link, b.plan, j, quick(), h);
+    ASSERT_EQ(r.outcome, RunResult::Outcome::paused);
+    ASSERT_EQ(j.state().confirmed_count, 0u);
+    EXPECT_TRUE(j.state().begun);
+  }
+  auto m = b.machine("m2");  // another state dir: the machine lost its record
+  auto link = drivers::open_in_process_link(*m);
+  Journal j = Journal::reopen(b.journal_file());
+  EXPECT_TRUE(j.state().begun);
+  try {
+    run_job(*link, b.plan, j, quick());
+    FAIL() << "expected JobError: the job was begun again on a machine that lost it";
+  } catch (const JobError& e) {
+    EXPECT_EQ(e.kind(), JobError::Kind::inconsistent);
+    EXPECT_NE(std::string(e.what()).find("began the job on the machine, but the machine has no record of it"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(b.journal_file().string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(m->snapshot().job_id, 0u) << "begin_job was sent";
+  EXPECT_TRUE(b.log("m2").empty());
+}
+
+TEST(JobRunner, TheIntentIsOnDiskBeforeTheMachineHearsOfTheJob) {
+  Bench b;
+  auto m = b.machine("m");
+  auto link = drivers::open_in_process_link(*m);
+  Journal j = b.new_journal();
+  EXPECT_FALSE(j.state().begun);
+  bool checked = false;
+  RunnerHooks h;
+  h.poll = [&] {  // asked first right after begin_job: the intent must be on disk by then
+    if (!checked) {
+      checked = true;
+      const JournalState s = read_journal(b.journal_file());
+      EXPECT_TRUE(s.begun) << "begin_job went before the intent was recorded";
+      EXPECT_EQ(m->snapshot().job_id, b.id);
+    }
+    return OperatorRequest::none;
+  };
+  const RunResult r = run_job(*link, b.plan, j, quick(), h);
+  EXPECT_EQ(r.outcome, RunResult::Outcome::done);
+  EXPECT_TRUE(checked);
+  // One intent record, before every confirmation.
+  const std::string text = slurp(b.journal_file());
+  const auto intent = text.find("{\"intent\":\"begin\"}\n");
+  ASSERT_NE(intent, std::string::npos) << text;
+  EXPECT_EQ(text.find("intent", intent + 10), std::string::npos) << text;
+  EXPECT_LT(intent, text.find("{\"confirmed\":0}")) << text;
+}
+
+TEST(JobRunner, AJournalThatNeverBeganTheJobBeginsItOnResume) {
+  // The controller died after writing the journal's header, before begin_job: the
+  // machine was told nothing, so the resumed send begins the job and builds it all.
+  Bench b;
+  { Journal j = b.new_journal(); }
+  auto m = b.machine("m");
+  auto link = drivers::open_in_process_link(*m);
+  Journal j = Journal::reopen(b.journal_file());
+  EXPECT_FALSE(j.state().begun);
+  const RunResult r = run_job(*link, b.plan, j, quick());
+  EXPECT_EQ(r.outcome, RunResult::Outcome::done);
+  EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
+}
