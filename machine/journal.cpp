@@ -1,6 +1,7 @@
 #include "machine/journal.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "drivers/protocol/crc32.h"
 #include "machine/job_id.h"
 #include "slicer/io/format_error.h"
 
@@ -20,17 +22,42 @@ namespace {
 using nlohmann::json;
 constexpr std::size_t kMaxLayers = 100'000'000;
 
+constexpr int kVersion = 2;  // 2: every record carries "crc"; 1 (read only): none
+
+// CRC-32 of the record as dumped without its "crc" (nlohmann's objects keep their keys
+// sorted, so the dump is the same on reading back).
+std::string crc_of(const json& j) {
+  return fmt::format("{:08x}", protocol::crc32(j.dump()));
+}
+
+// The record line: the object with its "crc" added, and a newline.
+std::string sealed(json j) {
+  const std::string crc = crc_of(j);
+  j["crc"] = crc;
+  return j.dump() + "\n";
+}
+
+// Checks and removes the record's "crc" (version 2); throws if it is missing or wrong.
+void unseal(json& j) {
+  if (!j.is_object() || !j.contains("crc") || !j["crc"].is_string())
+    throw std::invalid_argument("record without its crc");
+  const std::string crc = j["crc"].get<std::string>();
+  j.erase("crc");
+  if (crc != crc_of(j)) throw std::invalid_argument("crc mismatch: the record was altered");
+}
+
 std::string header_line(const JournalHeader& h) {
-  json j = {{"journal", "cloudrp-send"}, {"version", 1},        {"job_id", to_hex(h.job_id)},
+  json j = {{"journal", "cloudrp-send"}, {"version", kVersion}, {"job_id", to_hex(h.job_id)},
             {"owner", to_hex(h.owner)},   {"layers", h.layer_count}, {"job", h.job_file},
             {"profile", h.profile_file},  {"machine", h.machine}};
-  return j.dump() + "\n";
+  return sealed(std::move(j));
 }
 
 JournalHeader parse_header(const json& j) {
   if (!j.is_object() || j.value("journal", "") != "cloudrp-send")
     throw std::invalid_argument("not a cloudrp send journal");
-  if (j.value("version", 0) != 1) throw std::invalid_argument("unsupported journal version");
+  const int version = j.value("version", 0);
+  if (version != 1 && version != kVersion) throw std::invalid_argument("unsupported journal version");
   JournalHeader h;
   h.job_id = from_hex(j.at("job_id").get<std::string>());
   h.owner = from_hex(j.at("owner").get<std::string>());
@@ -43,7 +70,7 @@ JournalHeader parse_header(const json& j) {
 }
 
 // Applies one record line to the state; throws on anything malformed.
-void apply(JournalState& s, const json& j) {
+void apply_record(JournalState& s, const json& j) {
   if (!j.is_object()) throw std::invalid_argument("record is not an object");
   if (j.contains("confirmed")) {
     const auto i = j.at("confirmed").get<std::size_t>();
@@ -77,12 +104,17 @@ std::pair<JournalState, std::size_t> parse(const std::filesystem::path& path,
     ++line_no;
     try {
       if (nl == std::string::npos) throw std::invalid_argument("no newline");  // torn
-      const json j = json::parse(line);
+      json j = json::parse(line);
       if (line_no == 1) {
+        if (j.is_object() && j.value("version", 0) >= 2) {
+          unseal(j);
+          s.sealed = true;
+        }
         s.header = parse_header(j);
         s.confirmed.assign(s.header.layer_count, false);
       } else {
-        apply(s, j);
+        if (s.sealed) unseal(j);
+        apply_record(s, j);
       }
     } catch (const std::exception& e) {
       if (line_no == 1 && !last) throw FormatError::at_line(path, 1, std::string("bad header: ") + e.what());
@@ -223,20 +255,20 @@ void Journal::append(const std::string& line) {
 void Journal::confirm(std::size_t index) {
   if (index >= state_.header.layer_count) throw std::out_of_range("journal: layer index out of range");
   if (state_.confirmed[index]) return;
-  append(json({{"confirmed", index}}).dump() + "\n");
+  append(sealed({{"confirmed", index}}));
   state_.confirmed[index] = true;
   ++state_.confirmed_count;
 }
 
 void Journal::note_begin() {
   if (state_.begun) return;
-  append(json({{"intent", "begin"}}).dump() + "\n");
+  append(sealed({{"intent", "begin"}}));
   state_.begun = true;
 }
 
 void Journal::finish(JournalState::End end) {
   if (end == JournalState::End::open) return;
-  append(json({{"end", end == JournalState::End::done ? "done" : "aborted"}}).dump() + "\n");
+  append(sealed({{"end", end == JournalState::End::done ? "done" : "aborted"}}));
   state_.end = end;
 }
 

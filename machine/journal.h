@@ -1,7 +1,7 @@
 // journal.h — the send journal: what the machine confirmed, on disk, crash-safe.
 //
 // One append-only file per job in the state dir (journal_path()), JSON lines:
-//   {"journal":"cloudrp-send","version":1,"job_id":"<16 hex>","owner":"<16 hex>",
+//   {"journal":"cloudrp-send","version":2,"job_id":"<16 hex>","owner":"<16 hex>",
 //    "layers":N,"job":"part.cli","profile":"p.yaml","machine":"NAME"}     header, first
 //   {"intent":"begin"}              the controller is about to begin the job on the machine:
 //                                   written (and fsync'd) before its first begin_job, so a
@@ -10,6 +10,10 @@
 //   {"end":"done"} | {"end":"aborted"}                   the job is over, either way
 // Every record is written with one write(2) and fsync'd before the call returns, so a
 // record that is in the journal was on disk before the controller acted on it.
+// Version 2 (written since): every record, the header too, carries "crc":"<8 hex>", the
+// CRC-32 of the record's JSON without it (keys sorted, as nlohmann dumps them); a record
+// whose CRC does not match was altered and counts as damaged (torn if it is the last).
+// Version 1 journals (no CRCs) are still read.
 //
 // A crash can leave the last line torn (no newline, or unparsable bytes): reading drops
 // it (torn_tail = true) and reopen() truncates it before appending. That is safe because
@@ -47,6 +51,7 @@ struct JournalState {
   End end = End::open;
   bool begun = false;              // the intent record is there: begin_job may have reached the machine
   bool torn_tail = false;          // a torn last record was dropped
+  bool sealed = false;             // version 2: every record carries its CRC
 
   // The first layer not confirmed (layer_count when all are).
   std::size_t next_unconfirmed() const;

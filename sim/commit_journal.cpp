@@ -58,6 +58,25 @@ std::string encode_commit_record(const CommitRecord& c, std::span<const std::uin
   return rec;
 }
 
+namespace {
+
+// A valid record at `at`? Returns its commit; checks the CRC last (it costs O(n)).
+std::optional<CommitRecord> record_at(std::string_view bytes, std::size_t at) {
+  if (bytes.size() - at < 4 + kRecordFixed + 4) return std::nullopt;
+  const std::uint32_t n = get32(bytes, at);
+  if (n < kRecordFixed || n > kRecordFixed + 2 * std::size_t{protocol::kMaxLayerWords} ||
+      (n - kRecordFixed) % 2 != 0 || bytes.size() - at - 4 < std::size_t{n} + 4)
+    return std::nullopt;
+  const std::string_view body = bytes.substr(at + 4, n);
+  const CommitRecord c{get32(body, 0), get32(body, 4), get32(body, 8),
+                       static_cast<std::int32_t>(get32(body, 12))};
+  if (std::size_t{c.words} * 2 + kRecordFixed != n) return std::nullopt;
+  if (get32(bytes, at + 4 + n) != crc_of(body)) return std::nullopt;
+  return c;
+}
+
+}  // namespace
+
 ScannedJournal scan_journal(std::string_view bytes) {
   ScannedJournal out;
   if (bytes.size() < kJournalHeaderBytes || bytes.substr(0, 4) != std::string_view(kMagic, 4) ||
@@ -66,20 +85,23 @@ ScannedJournal scan_journal(std::string_view bytes) {
   out.header = JournalHeader{(std::uint64_t{get32(bytes, 8)} << 32) | get32(bytes, 12), get32(bytes, 16)};
   std::size_t at = kJournalHeaderBytes;
   out.good_end = at;
-  while (bytes.size() - at >= 4 + kRecordFixed + 4) {
-    const std::uint32_t n = get32(bytes, at);
-    if (n < kRecordFixed || n > kRecordFixed + 2 * std::size_t{protocol::kMaxLayerWords} ||
-        (n - kRecordFixed) % 2 != 0 || bytes.size() - at - 4 < std::size_t{n} + 4)
-      break;
-    const std::string_view body = bytes.substr(at + 4, n);
-    if (get32(bytes, at + 4 + n) != crc_of(body)) break;
-    const CommitRecord c{get32(body, 0), get32(body, 4), get32(body, 8),
-                         static_cast<std::int32_t>(get32(body, 12))};
-    if (std::size_t{c.words} * 2 + kRecordFixed != n) break;
-    out.commits.push_back(c);
+  while (at < bytes.size()) {
+    const auto c = record_at(bytes, at);
+    if (!c) break;
+    out.commits.push_back(*c);
     out.payload_at.push_back(at + 4 + kRecordFixed);
-    at += 4 + n + 4;
+    at += 4 + std::size_t{get32(bytes, at)} + 4;
     out.good_end = at;
+  }
+  // Anything left: a torn tail, unless a valid record of a later layer follows somewhere.
+  const std::size_t next_index = out.commits.size();
+  for (std::size_t p = at + 1; p + 4 + kRecordFixed + 4 <= bytes.size(); ++p) {
+    if (get32(bytes, p + 4) < next_index) continue;  // cheap filter: its index
+    if (record_at(bytes, p)) {
+      out.damage_at = at;
+      out.next_valid_at = p;
+      break;
+    }
   }
   return out;
 }

@@ -7,8 +7,11 @@
 //           i32 z_nm, words × u16 payload; then u32 CRC-32 of the n bytes
 // A record is valid when all its bytes are there, n agrees with its word count (at most
 // protocol::kMaxLayerWords) and its CRC matches. scan_journal() reads records until the
-// first invalid one: everything from there on is a torn tail (a write cut short by a
-// power cut: never acknowledged, since the acknowledgement waits for the sync).
+// first invalid one. If no valid record follows it anywhere in the rest of the bytes, the
+// rest is a torn tail (a write cut short by a power cut, or zeros after it: never
+// acknowledged, since the acknowledgement waits for the sync). If a valid record does
+// follow (one of a later index), the invalid one is damage in the middle: the records
+// after it were acknowledged, and scan_journal reports damage_at instead of a tail.
 // Pure functions on bytes; O(size).
 #pragma once
 
@@ -45,6 +48,9 @@ struct ScannedJournal {
   std::vector<CommitRecord> commits;       // the valid records, in file order
   std::vector<std::size_t> payload_at;     // byte offset of each record's payload
   std::size_t good_end = 0;                // end of the last valid record (or of the header)
+  // Set when an invalid record at this offset is followed by valid ones: not a torn tail.
+  std::optional<std::size_t> damage_at;
+  std::size_t next_valid_at = 0;           // then: where the next valid record starts
 };
 
 ScannedJournal scan_journal(std::string_view bytes);

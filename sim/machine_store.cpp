@@ -245,6 +245,12 @@ LoadedState MachineStore::load() {
   const ScannedJournal scan = scan_journal(bytes);
   if (!scan.header || scan.header->job != st.job->id || scan.header->run != st.job->run)
     fail(jfile, fmt::format("not the journal of job {} run {}", id, st.job->run));
+  if (scan.damage_at)
+    fail(jfile, fmt::format("damaged record at byte offset {} of {}, with acknowledged commits "
+                            "after it (the next valid record at offset {}): not a torn tail, so "
+                            "nothing is cut; the machine does not start on it (restore the "
+                            "file, or start on a fresh --state-dir)",
+                            *scan.damage_at, bytes.size(), scan.next_valid_at));
   for (std::size_t i = 0; i < scan.commits.size(); ++i) {
     if (scan.commits[i].index != i)
       fail(jfile, fmt::format("commit of layer {} out of order (expected {})", scan.commits[i].index, i));
@@ -252,6 +258,17 @@ LoadedState MachineStore::load() {
     if (i >= st.built.size())
       st.unbuilt.push_back(journal_payload(bytes, scan.payload_at[i], scan.commits[i].words));
   }
+  // Everything built was committed first: the build log must agree with the commits.
+  if (st.built.size() > st.commits.size())
+    fail(lfile, fmt::format("{} layers of job {} run {} are logged built, but its journal {} "
+                            "holds {} commits: the files do not belong together",
+                            st.built.size(), id, st.job->run, jfile.string(), st.commits.size()));
+  for (std::size_t i = 0; i < st.built.size(); ++i)
+    if (st.built[i].crc != st.commits[i].crc || st.built[i].z_nm != st.commits[i].z_nm)
+      fail(lfile, fmt::format("layer {} is logged built with CRC {:08x} at z {} nm, but its "
+                              "commit in {} has CRC {:08x} at z {} nm: the files do not belong "
+                              "together", i, st.built[i].crc, st.built[i].z_nm, jfile.string(),
+                              st.commits[i].crc, st.commits[i].z_nm));
   if (scan.good_end < bytes.size()) {  // a torn tail: a commit never acknowledged
     std::error_code ec;
     fs::resize_file(jfile, scan.good_end, ec);

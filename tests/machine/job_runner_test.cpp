@@ -376,10 +376,10 @@ TEST(JobRunner, TheIntentIsOnDiskBeforeTheMachineHearsOfTheJob) {
   EXPECT_TRUE(checked);
   // One intent record, before every confirmation.
   const std::string text = slurp(b.journal_file());
-  const auto intent = text.find("{\"intent\":\"begin\"}\n");
+  const auto intent = text.find("\"intent\":\"begin\"");
   ASSERT_NE(intent, std::string::npos) << text;
   EXPECT_EQ(text.find("intent", intent + 10), std::string::npos) << text;
-  EXPECT_LT(intent, text.find("{\"confirmed\":0}")) << text;
+  EXPECT_LT(intent, text.find("{\"confirmed\":0,")) << text;
 }
 
 TEST(JobRunner, AJournalThatNeverBeganTheJobBeginsItOnResume) {

@@ -167,3 +167,40 @@ TEST(Journal, CreateNeverWritesThroughAStaleTemporaryName) {
   }
   EXPECT_EQ(files, 3u);  // the journal, the victim, the stale link
 }
+
+TEST(Journal, AnAlteredRecordIsCaughtByItsCrc) {
+  // A record that still parses, with a plausible index, but not what was written: before
+  // the last line it is damage (an error naming the line), as the last line a torn tail.
+  TempDir d;
+  const fs::path p = d.path / "j.journal";
+  {
+    Journal j = Journal::create(p, header(5));
+    j.confirm(0);
+    j.confirm(1);
+    j.confirm(2);
+  }
+  const std::string good = text_of(p);
+  auto altered = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << t;
+    t.replace(at, from.size(), to);
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << t;
+  };
+  altered("\"confirmed\":1", "\"confirmed\":4");
+  try {
+    read_journal(p);
+    FAIL() << "an altered record was read as good";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("crc"), std::string::npos) << e.what();
+  }
+  altered("\"confirmed\":2", "\"confirmed\":3");  // the last line
+  const JournalState s = read_journal(p);
+  EXPECT_TRUE(s.torn_tail);
+  EXPECT_EQ(s.confirmed_count, 2u);
+  EXPECT_FALSE(s.confirmed[3]);
+  // The header is covered too: another owner token is damage, not a journal.
+  altered("\"owner\":\"feedfacecafebeef\"", "\"owner\":\"feedfacecafebeee\"");
+  EXPECT_THROW(read_journal(p), FormatError);
+}

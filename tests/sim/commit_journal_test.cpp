@@ -103,5 +103,24 @@ TEST(CommitJournal, ARecordMustCarryItsWordCount) {
   EXPECT_THROW(encode_commit_record({0, 0, 4, 0}, w), std::invalid_argument);
 }
 
+TEST(CommitJournal, ADamagedByteInAMiddleRecordIsDamageNotATornTail) {
+  // Acknowledged commits follow the damaged record: it must not pass for a torn tail.
+  const Journal j = make(4);
+  for (std::size_t at = j.ends[0]; at < j.ends[1]; ++at) {
+    SCOPED_TRACE(at);
+    std::string b = j.bytes;
+    b[at] = static_cast<char>(b[at] ^ 0x10);
+    const ScannedJournal s = scan_journal(b);
+    expect_prefix(s, j, 1);
+    ASSERT_TRUE(s.damage_at.has_value());
+    EXPECT_EQ(*s.damage_at, j.ends[0]);
+    EXPECT_EQ(s.next_valid_at, j.ends[1]);
+  }
+  // A torn tail is not damage: a cut, a damaged last record, zeros after the last one.
+  EXPECT_FALSE(scan_journal(std::string_view(j.bytes).substr(0, j.ends[3] - 5)).damage_at);
+  EXPECT_FALSE(scan_journal(j.bytes + std::string(100, '\0')).damage_at);
+  EXPECT_FALSE(scan_journal(j.bytes).damage_at);
+}
+
 }  // namespace
 }  // namespace cloudrp::sim

@@ -3,10 +3,14 @@
 // process (or a stale link) put there.
 #include "sim/machine_store.h"
 
+#include "drivers/protocol/crc32.h"
+#include "sim/commit_journal.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "tests/sim/sim_harness.h"
 
@@ -41,6 +45,92 @@ TEST(MachineStore, SavingTheJobNeverWritesThroughAStaleTemporaryName) {
   const auto loaded = store.load();
   ASSERT_TRUE(loaded.job.has_value());
   EXPECT_EQ(loaded.job->id, 0xabcu);
+}
+
+// A store with one job of `n` commits, the first `built` of them logged built.
+sim::StoredJob write_job(const fs::path& dir, std::uint32_t n, std::uint32_t built) {
+  sim::MachineStore store(dir);
+  sim::StoredJob job;
+  job.id = 0x5151;
+  job.owner = 9;
+  job.layer_count = n;
+  job.run = 1;
+  store.save_job(job);
+  store.begin_journal(job);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::vector<std::uint16_t> w(20 + i, static_cast<std::uint16_t>(i + 1));
+    const sim::CommitRecord c{i, protocol::crc32_words(w), static_cast<std::uint32_t>(w.size()),
+                              static_cast<std::int32_t>(100000 * (i + 1))};
+    store.append_commit(job, c, w);
+    if (i < built) {
+      sim::BuildRecord b;
+      b.layer = i;
+      b.crc = c.crc;
+      b.z_nm = c.z_nm;
+      b.z_mm = c.z_nm / 1e6;
+      b.thickness_mm = 0.1;
+      store.append_build(job, b);
+    }
+  }
+  return job;
+}
+
+TEST(MachineStore, DamageInTheMiddleOfTheJournalRefusesToStartAndCutsNothing) {
+  TempDir dir;
+  const sim::StoredJob job = write_job(dir / "state", 4, 1);
+  const fs::path jfile = sim::MachineStore(dir / "state").journal_path(job);
+  std::string bytes = read_text(jfile);
+  const std::size_t record1 = sim::scan_journal(bytes).payload_at[1] - 20;  // its length word
+  bytes[record1 + 30] = static_cast<char>(bytes[record1 + 30] ^ 0x40);
+  { std::ofstream(jfile, std::ios::binary | std::ios::trunc) << bytes; }
+  try {
+    sim::MachineStore store(dir / "state");
+    store.load();
+    ADD_FAILURE() << "loaded a journal damaged in the middle";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(jfile.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("offset " + std::to_string(record1)), std::string::npos) << m;
+  }
+  EXPECT_EQ(read_text(jfile), bytes) << "acknowledged commits were cut";
+}
+
+TEST(MachineStore, ATornTailIsStillCut) {
+  TempDir dir;
+  const sim::StoredJob job = write_job(dir / "state", 3, 0);
+  const fs::path jfile = sim::MachineStore(dir / "state").journal_path(job);
+  const std::string good = read_text(jfile);
+  const std::vector<std::uint16_t> w(50, 7);
+  const std::string rec = sim::encode_commit_record({3, protocol::crc32_words(w), 50, 400000}, w);
+  { std::ofstream(jfile, std::ios::binary | std::ios::app) << rec.substr(0, rec.size() / 2); }
+  sim::MachineStore store(dir / "state");
+  const auto st = store.load();
+  EXPECT_EQ(st.commits.size(), 3u);
+  EXPECT_EQ(read_text(jfile), good);
+}
+
+TEST(MachineStore, TheBuildLogMustAgreeWithTheCommits) {
+  TempDir dir;
+  write_job(dir / "state", 3, 2);
+  {
+    sim::MachineStore store(dir / "state");
+    EXPECT_EQ(store.load().built.size(), 2u);
+  }
+  // A build line whose CRC is not the commit's: the log and the journal disagree.
+  const std::string log = read_text(dir / "state" / "build-log.jsonl");
+  const auto nl = log.find('\n');
+  nlohmann::json first = nlohmann::json::parse(log.substr(0, nl));
+  first["crc"] = first["crc"].get<std::uint32_t>() ^ 1u;
+  { std::ofstream(dir / "state" / "build-log.jsonl", std::ios::binary | std::ios::trunc)
+        << first.dump() << log.substr(nl); }
+  try {
+    sim::MachineStore store(dir / "state");
+    store.load();
+    ADD_FAILURE() << "a build log that contradicts the journal was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("build-log.jsonl"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("layer 0 is logged built with CRC"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
