@@ -41,6 +41,7 @@ const char* pause_word(protocol::PauseCause c) {
     case protocol::PauseCause::panel: return "panel";
     case protocol::PauseCause::restart: return "restart";
     case protocol::PauseCause::fault_cleared: return "fault_cleared";
+    case protocol::PauseCause::interrupted: return "interrupted";
   }
   return "unknown";
 }

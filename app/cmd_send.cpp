@@ -1,8 +1,8 @@
 // cloudrp send — plan a job for a machine, refuse what it cannot build, stream every
 // layer exactly once, resume after any failure (docs/sending.md).
 //
-//   cloudrp send JOB.cli --profile P.yaml [--connect URI] [--resume] [--dry-run]
-//                [--state-dir DIR] [--plan-only] [--give-up-s S]
+//   cloudrp send JOB.cli --profile P.yaml [--connect URI] [--resume [--continue-held]]
+//                [--dry-run] [--state-dir DIR] [--plan-only] [--give-up-s S]
 //
 // This file only wires machine/ together: profile -> spec, job check, probe, plan,
 // journal, runner; a progress bar; SIGINT -> pause or abort; --dry-run puts an
@@ -51,6 +51,7 @@ struct SendOptions {
   std::string connect;
   std::string state_dir;
   bool resume = false;
+  bool continue_held = false;
   bool dry_run = false;
   bool plan_only = false;
   int give_up_s = 120;
@@ -286,6 +287,7 @@ int run_send(const SendOptions& o) {
   ro.give_up_s = o.give_up_s;
   ro.clear_fault = o.resume;
   ro.resume_held = o.resume;
+  ro.continue_held = o.continue_held;
   ro.resume_command = resume_command(o);
   ro.machine_name = fmt::format("{} ({})", spec.name, link->describe());
   app::ProgressBar bar("send");
@@ -303,6 +305,15 @@ int run_send(const SendOptions& o) {
     std::fprintf(stderr, "cloudrp send: %s\n", s.c_str());
   };
   hooks.poll = [&] { return ask_operator(bar, next, plan.layers.size()); };
+  hooks.confirm = [&](const std::string& question) {  // only on a terminal: else no
+    if (!::isatty(STDIN_FILENO) || !::isatty(STDERR_FILENO)) return false;
+    bar.finish();
+    std::fprintf(stderr, "cloudrp send: %s", question.c_str());
+    std::fflush(stderr);
+    std::string answer;
+    if (!std::getline(std::cin, answer)) return false;
+    return !answer.empty() && (answer[0] == 'y' || answer[0] == 'Y');
+  };
   const auto t0 = std::chrono::steady_clock::now();
   machine::RunResult r;
   {
@@ -337,7 +348,11 @@ CLOUDRP_COMMAND(send, 70, "Plan a job for a machine and stream it, exactly once,
                   sub.add_option("job", o->job, "the job, a CLI file")->required()->check(CLI::ExistingFile);
                   sub.add_option("--profile", o->profile, "machine profile (YAML)")->required()->check(CLI::ExistingFile);
                   sub.add_option("--connect", o->connect, "machine URI, instead of the profile's connection");
-                  sub.add_flag("--resume", o->resume, "continue the unfinished send of this job from its journal");
+                  auto* resume = sub.add_flag("--resume", o->resume, "continue the unfinished send of this job from its journal");
+                  sub.add_flag("--continue-held", o->continue_held,
+                               "with --resume: also continue a job the machine holds after a power cut "
+                               "in the middle of a layer (built again from its start), or paused at its panel")
+                      ->needs(resume);
                   sub.add_flag("--dry-run", o->dry_run, "send to an embedded simulated machine for the profile");
                   sub.add_option("--state-dir", o->state_dir, "where the journal lives (default: JOB.state/)");
                   sub.add_flag("--plan-only", o->plan_only, "check and plan, print the plan, send nothing");

@@ -81,6 +81,7 @@ int run_sim(const SimCliOptions& o) {
   so.error_at = plan.error_at;
   so.error_code = plan.error_code;
   so.power_loss_at = plan.power_loss_at;
+  so.power_loss_during = plan.power_loss_during;
   so.fault_injection = plan.any();
   so.on_commit = [&faults] { faults.on_commit(); };
   sim::SimMachine machine(profile, so);
@@ -145,7 +146,8 @@ CLOUDRP_COMMAND(sim, 80, "Run the simulated RP machine (Modbus TCP/RTU or serial
                                  "  error-at=N[:CODE]  machine error CODE (default 1) at layer N\n"
                                  "  corrupt-every=N    corrupt every Nth reply frame\n"
                                  "  stall-ms=M[@N]     delay replies M ms (only request N with @N)\n"
-                                 "  power-loss-at=N    die by SIGKILL after N layers built");
+                                 "  power-loss-at=N    die by SIGKILL after N layers built\n"
+                                 "  power-loss-during=N  die by SIGKILL while building layer N");
                   return [o] { return run_sim(*o); };
                 });
 

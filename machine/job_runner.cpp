@@ -182,7 +182,8 @@ class Runner {
                                o_.machine_name, what, journal_.path().string()));
   }
 
-  // Returns true when there is nothing left to do (the machine had built everything).
+  // Returns true when there is nothing left to do (the machine had built everything), or
+  // the run stops here with result_.outcome set (a hold that needs the operator's word).
   bool attach() {
     const JournalState& js = journal_.state();
     MachineStatus st = client_->status();
@@ -260,6 +261,25 @@ class Runner {
     }
     if (st.state == MachineState::paused) {
       const auto cause = st.pause_cause;
+      const bool needs_word =
+          cause == protocol::PauseCause::interrupted || cause == protocol::PauseCause::panel;
+      if (needs_word && o_.resume_held && first && !cleared) {
+        const std::string why = hold_words(st);
+        if (o_.continue_held ||
+            (h_.confirm && h_.confirm(fmt::format("{}. Continue the job at layer {}? [y/N] ",
+                                                  why, st.layers_completed)))) {
+          notice(fmt::format("{}; continuing at layer {} as the operator said", why,
+                             st.layers_completed));
+          client_->resume();
+          attached_ = true;
+          down_since_.reset();
+          return false;
+        }
+        notice(fmt::format("{}. Check the part; to go on, run `{} --continue-held`, or release "
+                           "the hold at the machine", why, o_.resume_command));
+        result_.outcome = RunResult::Outcome::paused;
+        return true;
+      }
       if (cause == protocol::PauseCause::restart) {
         notice(fmt::format("the machine restarted (a power cut?) and held the job paused with "
                            "{} layers built; resuming at layer {}", st.layers_completed, next_));
@@ -322,6 +342,16 @@ class Runner {
     return false;
   }
 
+  // The hold in words, with what it means for the part.
+  std::string hold_words(const MachineStatus& st) const {
+    if (st.pause_cause == protocol::PauseCause::interrupted)
+      return fmt::format("the machine lost power in the middle of building layer {} of {}: that "
+                         "layer is half built, and continuing builds it again from its start "
+                         "({} layers built before it)", st.layers_completed, n_, st.layers_completed);
+    return fmt::format("the job is held at the machine's panel ({} of {} layers built): someone "
+                       "there paused it", st.layers_completed, n_);
+  }
+
   // The machine holds the job paused and it is not the runner's to resume: tell the
   // operator once per hold, then wait until the machine runs again (false) or the
   // operator asks for pause or abort here (true, outcome set).
@@ -331,10 +361,16 @@ class Runner {
       const auto cause = st.pause_cause;
       const std::string why =
           !cause ? "the machine (protocol 1.0) does not say why"
-                 : *cause == protocol::PauseCause::panel ? "at the machine's panel"
-                                                          : std::string(protocol::to_string(*cause));
+          : *cause == protocol::PauseCause::panel ? "at the machine's panel"
+          : *cause == protocol::PauseCause::interrupted
+              ? fmt::format("it lost power in the middle of layer {}, which is half built: check "
+                            "the part", st.layers_completed)
+              : std::string(protocol::to_string(*cause));
+      const bool needs_word = cause && (*cause == protocol::PauseCause::panel ||
+                                        *cause == protocol::PauseCause::interrupted);
       notice(fmt::format("paused at the machine ({}, {} of {} layers built): press resume there "
-                         "or run `{}`; waiting", why, st.layers_completed, n_, o_.resume_command));
+                         "or run `{}{}`; waiting", why, st.layers_completed, n_, o_.resume_command,
+                         needs_word ? " --continue-held" : ""));
     }
     for (;;) {
       note_built(st.layers_completed);

@@ -27,7 +27,13 @@
 //     the runner says so once ("paused at the machine: press resume there or run
 //     `... --resume`") and waits, polling, honouring operator requests, until the
 //     machine runs again; then it reconciles and carries on. At the first attach of a
-//     run with options.resume_held (the operator ran --resume) it resumes any hold.
+//     run with options.resume_held (the operator ran --resume) it resumes any hold but
+//     two: a job the machine held after losing power in the middle of a layer (pause
+//     cause `interrupted`: that layer is half built, and is built again from its start)
+//     and a hold made at the machine's panel (someone there stopped it). Those need the
+//     operator's explicit word as well: options.continue_held (--continue-held) or yes
+//     to hooks.confirm; without it the runner explains the hold and returns paused.
+//     Never released by the runner on its own, at any attach.
 //     A machine in fault is cleared only at the first attach with options.clear_fault
 //     (the operator said --resume after fixing it), else JobError(machine_fault).
 // The Modbus links reconnect by themselves, so a machine restart may show only as a
@@ -64,7 +70,11 @@ struct RunnerOptions {
   int queue_check_ms = 2000;    // machine queue full this long: look at its state (paused? fault?)
   bool wait_until_built = true; // return only when the machine has built every layer
   bool clear_fault = false;     // first attach: a fault on this job may be cleared (operator fixed it)
-  bool resume_held = false;     // first attach: a job held paused for any reason is resumed (--resume)
+  bool resume_held = false;     // first attach: a job held paused is resumed (--resume), except
+                                // the two holds below, which need the operator's explicit word
+  bool continue_held = false;   // that word (--continue-held): also release, at the first attach,
+                                // a job interrupted in the middle of a layer by a power cut, or
+                                // held at the machine's panel
   std::string resume_command = "cloudrp send JOB --profile PROFILE --resume";  // for messages
   std::string machine_name = "machine";  // for messages
 };
@@ -84,6 +94,9 @@ struct RunnerHooks {
   std::function<OperatorRequest()> poll;                 // asked between layers
   std::function<void(const RunProgress&)> progress;      // after each layer and while waiting
   std::function<void(const std::string&)> notice;        // reconnects, reconciliation, resumes
+  // The operator's word, asked (on a terminal) when --resume finds a hold that needs it
+  // and continue_held is not set: true to release it. Unset or false: not released.
+  std::function<bool(const std::string& question)> confirm;
 };
 
 struct RunResult {

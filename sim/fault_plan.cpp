@@ -24,7 +24,7 @@ Int number(const std::string& spec, std::string_view s, Int lo, Int hi) {
 
 bool FaultPlan::any() const {
   return drop_after || busy_every || error_at >= 0 || corrupt_every || stall_ms ||
-         power_loss_at >= 0;
+         power_loss_at >= 0 || power_loss_during >= 0;
 }
 
 std::string FaultPlan::describe() const {
@@ -37,6 +37,7 @@ std::string FaultPlan::describe() const {
   if (stall_ms) add(stall_at ? fmt::format("stall-ms={}@{}", stall_ms, stall_at)
                              : fmt::format("stall-ms={}", stall_ms));
   if (power_loss_at >= 0) add(fmt::format("power-loss-at={}", power_loss_at));
+  if (power_loss_during >= 0) add(fmt::format("power-loss-during={}", power_loss_during));
   return s;
 }
 
@@ -74,10 +75,12 @@ FaultPlan parse_fault_plan(const std::vector<std::string>& specs) {
       if (!at.empty()) p.stall_at = number<std::uint32_t>(spec, at, 1, kBig);
     } else if (name == "power-loss-at") {
       p.power_loss_at = number<std::int64_t>(spec, value, 1, kBig);
+    } else if (name == "power-loss-during") {
+      p.power_loss_during = number<std::int64_t>(spec, value, 0, kBig);
     } else {
       throw std::invalid_argument(fmt::format(
           "--fault '{}': unknown fault '{}' (drop-after, busy-every, error-at, corrupt-every, "
-          "stall-ms, power-loss-at)", spec, name));
+          "stall-ms, power-loss-at, power-loss-during)", spec, name));
     }
   }
   return p;

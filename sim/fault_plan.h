@@ -15,6 +15,9 @@
 //   stall-ms=M[@N]      delay replies by M ms: every reply, or only the Nth request's.
 //   power-loss-at=N     die by SIGKILL right after the Nth layer built is logged, as a
 //                       power cut would (restart on the same --state-dir to recover).
+//   power-loss-during=N die by SIGKILL in the middle of building layer N (0-based index),
+//                       once its start is on disk: the restarted machine holds the job
+//                       "interrupted" (pause cause 5) and waits for the operator's word.
 // parse_fault_plan() throws std::invalid_argument naming the option and the value.
 #pragma once
 
@@ -36,6 +39,7 @@ struct FaultPlan {
   int stall_ms = 0;                 // 0: off
   std::uint32_t stall_at = 0;       // 0: every request
   std::int64_t power_loss_at = -1;  // layers built, -1: off
+  std::int64_t power_loss_during = -1;  // layer index, -1: off
 
   bool any() const;
   std::string describe() const;  // "busy-every=5 corrupt-every=7", "" if none

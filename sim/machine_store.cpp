@@ -96,7 +96,8 @@ protocol::MachineState state_from(const std::string& s, const fs::path& file) {
 }
 
 // machine.json spells the pause cause as a word.
-constexpr const char* kPauseNames[] = {"none", "command", "panel", "restart", "fault_cleared"};
+constexpr const char* kPauseNames[] = {"none", "command", "panel", "restart", "fault_cleared",
+                                       "interrupted"};
 
 std::string_view pause_name(protocol::PauseCause c) {
   const auto i = static_cast<std::size_t>(c);
@@ -135,6 +136,7 @@ MachineStore::MachineStore(fs::path dir) : dir_(std::move(dir)) {
 MachineStore::~MachineStore() {
   if (journal_fd_ >= 0) ::close(journal_fd_);
   if (log_fd_ >= 0) ::close(log_fd_);
+  if (start_fd_ >= 0) ::close(start_fd_);
 }
 
 fs::path MachineStore::journal_path(const StoredJob& job) const {
@@ -210,8 +212,19 @@ LoadedState MachineStore::load() {
   }
   const fs::path lfile = dir_ / "build-log.jsonl";
   const auto built = read_lines(lfile);
+  const fs::path sfile = dir_ / "build-starts.jsonl";
+  const auto starts = read_lines(sfile);
   if (!st.job) return st;
   const std::string id = hex64(st.job->id);
+  try {
+    for (const json& s : starts)
+      if (s.value("job", "") == id && s.value("run", 0u) == st.job->run) {
+        const auto layer = s.at("layer").get<std::uint32_t>();
+        if (!st.started || layer > *st.started) st.started = layer;
+      }
+  } catch (const std::exception& e) {
+    fail(sfile, std::string("malformed line: ") + e.what());
+  }
   try {
     for (const json& b : built) {
       if (b.value("job", "") != id || b.value("run", 0u) != st.job->run) continue;
@@ -336,6 +349,13 @@ void MachineStore::append_commit(const StoredJob& job, const CommitRecord& c,
     if (::ftruncate(journal_fd_, end) != 0) journal_torn_ = true;
     throw;
   }
+}
+
+void MachineStore::append_start(const StoredJob& job, std::uint32_t layer) {
+  const double t = std::chrono::duration<double>(
+                       std::chrono::system_clock::now().time_since_epoch()).count();
+  const json j = {{"job", hex64(job.id)}, {"run", job.run}, {"layer", layer}, {"time", t}};
+  append_line(start_fd_, dir_ / "build-starts.jsonl", j.dump() + "\n");
 }
 
 void MachineStore::append_build(const StoredJob& job, const BuildRecord& b) {

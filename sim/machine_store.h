@@ -16,6 +16,9 @@
 //   build-log.jsonl    one line per layer built {job, run, layer, z, thickness, loops,
 //                      vertices, crc, z_nm, time}, appended and fdatasynced; never rewritten
 //                      except to cut a torn last line. It is the truth about what was built.
+//   build-starts.jsonl one line per layer the machine starts building {job, run, layer,
+//                      time}, appended and fdatasynced before the build begins: a start
+//                      without its build-log line is a layer a power cut interrupted.
 // On load the job comes from machine.json, what was committed from its journal, what
 // was built from the build log; the layers committed but not built (and their payloads)
 // are what the journal holds past the build log. A torn journal tail (a record cut short
@@ -25,8 +28,9 @@
 //
 // The journal's bytes: commit_journal.h.
 //
-// Threads: append_build() may run while another thread calls the other methods (it has
-// its own file); those others must not run concurrently with each other.
+// Threads: append_build() and append_start() (one thread) may run while another thread
+// calls the other methods (they have their own files); those others must not run
+// concurrently with each other.
 // Errors are std::runtime_error naming the file and what failed.
 #pragma once
 
@@ -68,6 +72,9 @@ struct LoadedState {
   std::vector<BuildRecord> built;     // of the job, in layer order
   // Payloads of the committed layers not built: unbuilt[k] is commits[built.size() + k]'s.
   std::vector<std::vector<std::uint16_t>> unbuilt;
+  // The highest layer of the job whose build was started (build-starts.jsonl), if any:
+  // == built.size() means the machine stopped in the middle of building it.
+  std::optional<std::uint32_t> started;
 };
 
 class MachineStore {
@@ -92,6 +99,9 @@ class MachineStore {
   void append_commit(const StoredJob& job, const CommitRecord& c,
                      const std::vector<std::uint16_t>& payload);
   void append_build(const StoredJob& job, const BuildRecord& b);
+  // Layer `layer` is about to be built: one line, one fdatasync (build thread, like
+  // append_build).
+  void append_start(const StoredJob& job, std::uint32_t layer);
 
   const std::filesystem::path& dir() const { return dir_; }
   std::filesystem::path journal_path(const StoredJob& job) const;
@@ -108,6 +118,7 @@ class MachineStore {
   std::uint32_t journal_run_ = 0;
   bool journal_torn_ = false;       // a failed append could not be taken back
   int log_fd_ = -1;
+  int start_fd_ = -1;
 };
 
 }  // namespace cloudrp::sim

@@ -68,10 +68,12 @@ void SimMachine::restore() {
     state_ = MachineState::done;
   } else if (state_ == MachineState::building || state_ == MachineState::receiving) {
     // After a power cut: hold the job if there is anything to build.
+    // A layer started and not built was cut in half: the operator must look at it.
     if (queue_.empty())
       state_ = MachineState::receiving;
     else
-      hold(protocol::PauseCause::restart);
+      hold(st.started && *st.started == completed_ ? protocol::PauseCause::interrupted
+                                                   : protocol::PauseCause::restart);
   }
   if (state_ != st.job->state || error_ != st.job->error || pause_cause_ != st.job->pause_cause) {
     try {
@@ -447,6 +449,32 @@ void SimMachine::worker() {
     }
     const std::uint64_t gen = generation_;
     building_now_ = true;
+    {  // "layer `index` started", on disk before the build begins (outside the lock)
+      const StoredJob job = *job_;
+      std::optional<std::string> failed;
+      lock.unlock();
+      try {
+        store_.append_start(job, index);
+      } catch (const std::exception& e) {
+        failed = e.what();
+      }
+      lock.lock();
+      if (stopping_ || generation_ != gen) {
+        building_now_ = false;
+        if (stopping_) return;
+        continue;
+      }
+      if (failed) {
+        building_now_ = false;
+        enter_storage_fault(std::runtime_error(*failed));
+        continue;
+      }
+      if (options_.power_loss_during == static_cast<std::int64_t>(index)) {
+        std::fprintf(stderr, "cloudrp sim: power-loss-during=%u: dying in the middle of the layer\n", index);
+        std::fflush(stderr);
+        ::kill(::getpid(), SIGKILL);
+      }
+    }
     wake_.wait_for(lock, std::chrono::milliseconds(options_.layer_time_ms),
                    [&] { return stopping_ || generation_ != gen; });
     if (stopping_ || generation_ != gen) {  // stopping, aborted, or a new job began

@@ -53,6 +53,7 @@ struct SimOptions {
   std::int64_t error_at = -1;        // fault when about to build this layer (once)
   std::uint16_t error_code = 1;      // the MachineError raised then
   std::int64_t power_loss_at = -1;   // SIGKILL self after this many layers built
+  std::int64_t power_loss_during = -1;  // SIGKILL self while building this layer (its start persisted)
   bool fault_injection = false;      // sets capability bit 14
   // Largest layer payload taken, words (status register max_layer_words); at most
   // protocol::kMaxLayerWords. A smaller one plays a machine with less memory.

@@ -33,6 +33,7 @@ std::string_view to_string(PauseCause c) {
     case PauseCause::panel: return "paused at the machine's panel";
     case PauseCause::restart: return "paused by the machine's restart";
     case PauseCause::fault_cleared: return "paused after a cleared fault";
+    case PauseCause::interrupted: return "interrupted during a layer by a power cut";
   }
   return "paused for an unknown reason";
 }

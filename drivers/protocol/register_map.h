@@ -100,6 +100,8 @@ enum class PauseCause : std::uint16_t {
   panel = 2,          // the operator, at the machine's panel
   restart = 3,        // the machine restarted (power loss) with layers left to build
   fault_cleared = 4,  // clear_fault: the fault is gone, the job waits to be resumed
+  interrupted = 5,    // the machine restarted after losing power while building a layer:
+                      // that layer (layers_completed) is half built; the operator decides
 };
 
 // Protocol versions that carry register 44.

@@ -242,7 +242,7 @@ TEST(JobRunner, APanelPauseIsLeftToTheOperatorWhoIsToldHowToRelease) {
   EXPECT_GE(held_reports, 40u);
   EXPECT_TRUE(any_contains(notices, "paused at the machine (at the machine's panel"));
   EXPECT_TRUE(any_contains(notices, "press resume there or run `cloudrp send job.cli --profile "
-                                    "p.yaml --resume`"));
+                                    "p.yaml --resume --continue-held`"));
   EXPECT_TRUE(any_contains(notices, "the machine runs the job again"));
   std::size_t told = 0;
   for (const auto& s : notices) told += s.find("press resume there") != std::string::npos;
@@ -265,6 +265,9 @@ TEST(JobRunner, APauseAfterTheMachinesRestartIsResumedByTheRunner) {
       j.confirm(i);
     }
   }
+  // The cut came before the machine started layer 0 (its start never reached the disk):
+  // nothing was half built, so the restart is the runner's to resume.
+  fs::remove(b.dir.path / "m" / "build-starts.jsonl");
   auto m = b.machine("m");
   EXPECT_EQ(m->snapshot().state, protocol::MachineState::paused);
   EXPECT_EQ(m->snapshot().pause_cause, protocol::PauseCause::restart);
@@ -307,7 +310,8 @@ TEST(JobRunner, HoldsOtherThanARestartWaitForTheOperatorOrForResume) {
   }
   EXPECT_EQ(m->snapshot().state, protocol::MachineState::paused);
   EXPECT_EQ(m->snapshot().pause_cause, protocol::PauseCause::command);
-  // A panel hold made while no controller runs is released by `send --resume`.
+  // A panel hold made while no controller runs: `send --resume` alone explains it and
+  // leaves it; with the operator's word (--continue-held, or yes on a terminal) it goes.
   EXPECT_EQ(m->panel_pause(), "paused at the panel");
   RunnerOptions ro = quick();
   ro.resume_held = true;
@@ -315,9 +319,16 @@ TEST(JobRunner, HoldsOtherThanARestartWaitForTheOperatorOrForResume) {
   std::vector<std::string> notices;
   RunnerHooks h;
   h.notice = [&](const std::string& s) { notices.push_back(s); };
+  int asked = 0;
+  h.confirm = [&](const std::string&) { ++asked; return false; };  // the operator says no
+  EXPECT_EQ(run_job(*link, b.plan, j, ro, h).outcome, RunResult::Outcome::paused);
+  EXPECT_EQ(asked, 1);
+  EXPECT_TRUE(any_contains(notices, "held at the machine's panel")) << notices.back();
+  EXPECT_TRUE(any_contains(notices, "--continue-held")) << notices.back();
+  EXPECT_EQ(m->snapshot().pause_cause, protocol::PauseCause::panel);
+  h.confirm = [&](const std::string&) { ++asked; return true; };  // now yes
   EXPECT_EQ(run_job(*link, b.plan, j, ro, h).outcome, RunResult::Outcome::done);
-  EXPECT_TRUE(any_contains(notices, "the machine held the job (paused at the machine's panel); "
-                                    "resuming at layer"));
+  EXPECT_TRUE(any_contains(notices, "continuing at layer"));
   EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
 }
 

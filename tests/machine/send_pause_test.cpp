@@ -66,7 +66,7 @@ TEST(SendPause, APanelPauseIsHeldUntilTheOperatorResumesAtTheMachine) {
   EXPECT_TRUE(log_equals(read_build_log(log), job));
 }
 
-TEST(SendPause, SendResumeReleasesAPanelHoldMadeWhileNoControllerRan) {
+TEST(SendPause, SendResumeReleasesAPanelHoldMadeWhileNoControllerRanOnlyWithTheOperatorsWord) {
   TempDir d("panel-resume");
   const LayerStack job = write_job(variable_job(30), d.path / "job.cli");
   const std::string uri = "tcp://127.0.0.1:" + std::to_string(free_tcp_port());
@@ -89,9 +89,20 @@ TEST(SendPause, SendResumeReleasesAPanelHoldMadeWhileNoControllerRan) {
   ASSERT_TRUE(wait_until([&] { return probe(uri, d.path)["pause_cause"] == "panel"; }, 60s));
   std::vector<std::string> resume = send;
   resume.push_back("--resume");
+  // --resume alone: a hold made at the panel needs the operator's word; explained, kept.
+  const auto asked = run_cloudrp(resume, d.path);
+  EXPECT_EQ(asked.code, 3) << asked.out << asked.err;
+  EXPECT_NE(asked.err.find("held at the machine's panel"), std::string::npos) << asked.err;
+  EXPECT_NE(asked.err.find("--resume --continue-held"), std::string::npos) << asked.err;
+  // Still held: the layer in the build when pause was pressed has long finished (40 ms),
+  // and nothing is built after it.
+  const std::size_t built = count_lines(log);
+  EXPECT_EQ(probe(uri, d.path)["pause_cause"], "panel");
+  EXPECT_EQ(count_lines(log), built);
+  EXPECT_LT(built, job.size());
+  resume.push_back("--continue-held");
   const auto r = run_cloudrp(resume, d.path);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  EXPECT_NE(r.err.find("the machine held the job (paused at the machine's panel); resuming at layer"),
-            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("continuing at layer"), std::string::npos) << r.err;
   EXPECT_TRUE(log_equals(read_build_log(log), job));
 }

@@ -75,6 +75,25 @@ TEST(SendRecovery, SimKilledMidJobAndRestartedOnItsStateDir) {
   sim = std::make_unique<Sim>(d.path, "sim2", shipped_profile("sim-variable"), uri, d.path / "machine", 40);
   ASSERT_TRUE(sim->ready()) << sim->err();
 
+  // Killed in the middle of a layer (it builds whenever a layer is queued), the machine
+  // holds the job "interrupted": that is the operator's to release, with their word.
+  // Killed in the instant between two layers, it holds it "restart": the controller's.
+  ASSERT_TRUE(wait_until([&] { return !ctl.running() ||
+                                      ctl.err().find("lost power in the middle") != std::string::npos; },
+                         300s)) << ctl.err();
+  if (ctl.running()) {
+    ctl.kill(SIGINT);  // no terminal: left paused, exit 3
+    ASSERT_EQ(ctl.wait(60s), 3) << ctl.err();
+    EXPECT_EQ(read_build_log(log).size(), count_lines(log));
+    auto args = send_args(d.path, uri);
+    args.erase(args.begin());
+    args.push_back("--resume");
+    args.push_back("--continue-held");
+    const auto r = run_cloudrp(args, d.path);
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_TRUE(log_equals(read_build_log(log), job)) << ctl.err();
+    return;
+  }
   const auto code = ctl.wait(300s);
   ASSERT_TRUE(code.has_value()) << "controller did not finish";
   if (*code != 0) {

@@ -133,5 +133,21 @@ TEST(MachineStore, TheBuildLogMustAgreeWithTheCommits) {
   }
 }
 
+TEST(MachineStore, AStartedLayerWithoutItsBuildLineIsReported) {
+  TempDir dir;
+  const sim::StoredJob job = write_job(dir / "state", 3, 1);
+  {
+    sim::MachineStore store(dir / "state");
+    EXPECT_FALSE(store.load().started.has_value());
+    store.append_start(job, 0);
+    store.append_start(job, 1);  // started, never logged built: a power cut mid-layer
+  }
+  sim::MachineStore store(dir / "state");
+  const auto st = store.load();
+  ASSERT_TRUE(st.started.has_value());
+  EXPECT_EQ(*st.started, 1u);
+  EXPECT_EQ(st.built.size(), 1u);
+}
+
 }  // namespace
 }  // namespace cloudrp::testing

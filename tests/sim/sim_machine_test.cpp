@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -158,22 +161,33 @@ TEST(SimMachine, Register44TellsWhyTheJobIsPaused) {
   EXPECT_EQ(c.wait_for_completed(4, 30000).pause_cause, protocol::PauseCause::none);
 }
 
-TEST(SimMachine, ARestartHoldsABuildingJobAsRestartAndKeepsAPanelHold) {
+// Three layers committed to a machine that builds nothing (60 s per layer): it has
+// started layer 0 when the power goes.
+void commit_three(const TempDir& d, const std::vector<protocol::LayerPayload>& layers) {
+  SimMachine m(variable(), opts(d, 60000));
+  auto link = drivers::open_in_process_link(m);
+  drivers::MachineClient c(*link);
+  c.begin_job(42, 7, 4);
+  for (std::uint32_t i = 0; i < 3; ++i) c.send_layer(i, layers[i]);
+  EXPECT_EQ(c.status().state, MachineState::building);
+  // The build thread has recorded layer 0's start before the power goes.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (read_lines(d / "state" / "build-starts.jsonl").empty() &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(read_lines(d / "state" / "build-starts.jsonl").size(), 1u);
+}
+
+TEST(SimMachine, ARestartMidLayerHoldsTheJobInterruptedAndKeepsAPanelHold) {
   TempDir d;
   const auto layers = ring_payloads(4, 0.1);
-  {
-    SimMachine m(variable(), opts(d, 60000));  // nothing gets built
-    auto link = drivers::open_in_process_link(m);
-    drivers::MachineClient c(*link);
-    c.begin_job(42, 7, 4);
-    for (std::uint32_t i = 0; i < 3; ++i) c.send_layer(i, layers[i]);
-    EXPECT_EQ(c.status().state, MachineState::building);
-  }  // power cut while building
+  commit_three(d, layers);  // power cut while building layer 0: its start is on disk, its end is not
   {
     SimMachine m(variable(), opts(d, 60000));
     EXPECT_EQ(m.snapshot().state, MachineState::paused);
-    EXPECT_EQ(m.snapshot().pause_cause, protocol::PauseCause::restart);
-    EXPECT_EQ(pause_register(m), 3);
+    EXPECT_EQ(m.snapshot().pause_cause, protocol::PauseCause::interrupted);
+    EXPECT_EQ(pause_register(m), 5);
+    EXPECT_EQ(m.snapshot().completed, 0u);  // layer 0 is the one cut in half
     EXPECT_EQ(m.panel_pause(), "paused at the panel");  // the operator holds it now
   }  // power cut while held at the panel
   SimMachine m(variable(), opts(d, 1));
@@ -182,6 +196,18 @@ TEST(SimMachine, ARestartHoldsABuildingJobAsRestartAndKeepsAPanelHold) {
   auto link = drivers::open_in_process_link(m);
   drivers::MachineClient c(*link);
   EXPECT_EQ(c.wait_for_completed(3, 30000).layers_completed, 3u);
+}
+
+TEST(SimMachine, ARestartBetweenLayersHoldsTheJobAsRestart) {
+  TempDir d;
+  const auto layers = ring_payloads(4, 0.1);
+  commit_three(d, layers);
+  // As if the power went before layer 0's start reached the disk: nothing half built.
+  std::ofstream(d / "state" / "build-starts.jsonl", std::ios::trunc);
+  SimMachine m(variable(), opts(d, 60000));
+  EXPECT_EQ(m.snapshot().state, MachineState::paused);
+  EXPECT_EQ(m.snapshot().pause_cause, protocol::PauseCause::restart);
+  EXPECT_EQ(pause_register(m), 3);
 }
 
 TEST(SimMachine, ATornLastLogLineIsCutAndTheLayerBuiltAgain) {
@@ -239,7 +265,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   for (std::uint32_t i = 0; i < 10; ++i) c.send_layer(i, layers[i]);
   c.wait_for_completed(10, 30000);
   EXPECT_EQ(snapshot_inode(), before);  // ten commits and builds, no snapshot rewritten
-  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "cloudrp.lock", "job-000000000000002a-1.journal",
+  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "build-starts.jsonl", "cloudrp.lock", "job-000000000000002a-1.journal",
                                                    "machine.json"}));
   // Every commit is in the journal with its payload: one record each.
   const auto bytes = read_file(d / "state" / "job-000000000000002a-1.journal");
@@ -251,7 +277,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   // A new run of the job replaces the journal.
   c.abort();
   c.begin_job(42, 7, 12);
-  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "cloudrp.lock", "job-000000000000002a-2.journal",
+  EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "build-starts.jsonl", "cloudrp.lock", "job-000000000000002a-2.journal",
                                                    "machine.json"}));
 }
 

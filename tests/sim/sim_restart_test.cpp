@@ -44,7 +44,10 @@ TEST(SlowSimRestart, SigkillMidJobLosesNothingAndBuildsNothingTwice) {
   EXPECT_EQ(probe["status"]["layers_completed"], logged);
   EXPECT_EQ(probe["status"]["last_committed"], 6);  // every acknowledged commit survived
   EXPECT_EQ(probe["status"]["state"], "paused");    // no moving by itself after a power cut
-  EXPECT_EQ(probe["status"]["pause_cause"], "restart");  // and it says why (register 44)
+  // and it says why (register 44): killed in the middle of a layer (it builds whenever a
+  // layer is queued), or in the instant between two
+  const std::string cause = probe["status"]["pause_cause"].get<std::string>();
+  EXPECT_TRUE(cause == "interrupted" || cause == "restart") << cause;
   EXPECT_EQ(probe["status"]["job_id"], "000000000000feed");
 
   auto link = drivers::open_link(uri, {2000 * slow_factor(), 3});
