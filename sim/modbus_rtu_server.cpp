@@ -98,6 +98,9 @@ class RtuServer final : public Server {
       if (rc < 4) continue;  // not for our slave address (or nothing)
       if (std::chrono::steady_clock::now() < deaf_until) continue;
       const std::uint8_t slave = req[0];
+      // A broadcast (slave 0) is never executed: a write meant for every machine on the
+      // bus must not begin, commit or stop anyone's job, and it cannot be answered.
+      if (slave == 0) continue;
       const auto pdu = std::span<const std::uint8_t>(req + 1, static_cast<std::size_t>(rc - 3));
       const std::vector<std::uint8_t> reply = serve_modbus_pdu(device_, kRtuClient, pdu);
       if (faults_.take_drop()) {
@@ -105,7 +108,6 @@ class RtuServer final : public Server {
                      std::chrono::milliseconds(faults_.plan().drop_ms);
         continue;
       }
-      if (slave == 0) continue;  // broadcast: executed, never answered
       std::vector<std::uint8_t> frame;
       frame.reserve(reply.size() + 3);
       frame.push_back(slave);

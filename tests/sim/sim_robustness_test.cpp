@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 
 #include <atomic>
@@ -13,6 +14,7 @@
 #include <thread>
 
 #include "drivers/machine_client.h"
+#include "sim/modbus_pdu.h"
 #include "tests/sim/sim_harness.h"
 
 namespace cloudrp::testing {
@@ -192,6 +194,64 @@ TEST(SimRobustness, GarbageOnTheSerialLinesDoesNotKillIt) {
   expect_serves("serial://" + line.a() + "?baud=115200");
   EXPECT_TRUE(a.child().alive());
   EXPECT_TRUE(b.child().alive());
+}
+
+// Modbus RTU function 16 (write multiple registers) of begin_job (owner 7, job 0xabcd,
+// 3 layers) to the command block, addressed to `slave`, CRC appended.
+std::vector<std::uint8_t> begin_job_frame(std::uint8_t slave) {
+  const std::vector<std::uint16_t> words{1, 0, 0, 0, 7, 0, 0, 0, 0xabcd, 0, 3};
+  std::vector<std::uint8_t> f{slave, 0x10, 0x00, 0x80, 0x00, static_cast<std::uint8_t>(words.size()),
+                              static_cast<std::uint8_t>(2 * words.size())};
+  for (std::uint16_t w : words) {
+    f.push_back(static_cast<std::uint8_t>(w >> 8));
+    f.push_back(static_cast<std::uint8_t>(w & 0xFF));
+  }
+  const std::uint16_t crc = sim::modbus_crc16(f);
+  f.push_back(static_cast<std::uint8_t>(crc & 0xFF));
+  f.push_back(static_cast<std::uint8_t>(crc >> 8));
+  return f;
+}
+
+TEST(SimRobustness, AnRtuBroadcastNeverChangesAJob) {
+  TempDir dir;
+  PtyPair rtu(dir.path(), "rtu");
+  SimProcess sim(dir.path(), "sim-variable", "rtu://" + rtu.b() + "?baud=115200", {}, "state-rtu");
+  const std::string uri = "rtu://" + rtu.a() + "?baud=115200";
+  auto state = [&] {
+    auto link = drivers::open_link(uri, {2000 * slow_factor(), 3});
+    return drivers::MachineClient(*link).status();
+  };
+  const int fd = ::open(rtu.a().c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0);
+  const auto broadcast = begin_job_frame(0);
+  ASSERT_EQ(::write(fd, broadcast.data(), broadcast.size()), static_cast<ssize_t>(broadcast.size()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::close(fd);
+  const auto after = state();  // read after the broadcast, on the same line
+  EXPECT_EQ(after.job_id, 0u) << "a broadcast began a job";
+  EXPECT_EQ(after.state, drivers::MachineState::idle);
+  // The same frame to the machine's own address (1) does begin the job: the bytes were right.
+  const int fd1 = ::open(rtu.a().c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd1, 0);
+  const auto addressed = begin_job_frame(1);
+  ASSERT_EQ(::write(fd1, addressed.data(), addressed.size()), static_cast<ssize_t>(addressed.size()));
+  std::vector<std::uint8_t> reply;  // function 16's answer: 8 bytes
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10 * slow_factor());
+  while (reply.size() < 8 && std::chrono::steady_clock::now() < deadline) {
+    pollfd p{fd1, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    std::uint8_t buf[64];
+    const ssize_t n = ::read(fd1, buf, sizeof buf);
+    if (n > 0) reply.insert(reply.end(), buf, buf + n);
+  }
+  ::close(fd1);
+  ASSERT_EQ(reply.size(), 8u);
+  EXPECT_EQ(reply[0], 1);
+  EXPECT_EQ(reply[1], 0x10);
+  const auto begun = state();
+  EXPECT_EQ(begun.job_id, 0xabcdu);
+  EXPECT_EQ(begun.state, drivers::MachineState::receiving);
+  EXPECT_TRUE(sim.child().alive());
 }
 
 }  // namespace
