@@ -1,5 +1,8 @@
 // Modbus TCP server transport: MBAP framing (7-byte header with the PDU's length) over
 // one thread per connection; the Modbus logic is serve_modbus_pdu().
+// At most kMaxClients connections; a connection idle for kIdleTimeoutMs is closed, and
+// when all are taken a new connection closes the one idle longest, so idle or forgotten
+// clients can never lock the job's owner out (its link reconnects by itself).
 #include <arpa/inet.h>
 #include <fmt/format.h>
 #include <netdb.h>
@@ -24,6 +27,12 @@ namespace {
 
 constexpr int kMaxClients = 64;
 constexpr int kFrameTimeoutMs = 3000;  // a started frame must complete within this
+constexpr int kIdleTimeoutMs = 60000;  // no request this long: the connection is closed
+
+std::int64_t now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 class TcpServer final : public Server {
  public:
@@ -74,6 +83,8 @@ class TcpServer final : public Server {
     int fd;
     std::thread thread;
     std::atomic<bool> done{false};
+    std::atomic<std::int64_t> last_active_ms{0};  // last request (or the connect), steady ms
+    bool evicted = false;
   };
 
   void reap() {
@@ -103,16 +114,25 @@ class TcpServer final : public Server {
       reap();
       std::lock_guard lock(mu_);
       if (static_cast<int>(clients_.size()) >= kMaxClients) {
-        ::close(fd);
-        continue;
+        // Full: the connection idle longest makes room (its thread ends, reap() joins it).
+        Client* idle = nullptr;
+        for (auto& c : clients_)
+          if (!c.done && !c.evicted && (!idle || c.last_active_ms < idle->last_active_ms)) idle = &c;
+        if (!idle) {
+          ::close(fd);
+          continue;
+        }
+        idle->evicted = true;
+        ::shutdown(idle->fd, SHUT_RDWR);
       }
       const int one = 1;
       ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
       Client& c = clients_.emplace_back();
       c.fd = fd;
+      c.last_active_ms = now_ms();
       const std::uint64_t id = next_client_++;
       c.thread = std::thread([this, &c, id] {
-        serve(c.fd, id);
+        serve(c, id);
         device_.closed(id);
         ::close(c.fd);
         c.done = true;
@@ -154,12 +174,16 @@ class TcpServer final : public Server {
     return true;
   }
 
-  void serve(int fd, std::uint64_t client) {
+  void serve(Client& c, std::uint64_t client) {
+    const int fd = c.fd;
     std::uint8_t head[7];
     std::uint8_t pdu[256];
     for (;;) {
-      // Idle connections may wait forever; once a frame starts it must complete.
-      if (!stop_.wait_readable(fd, -1)) return;
+      // An idle connection is closed after kIdleTimeoutMs; once a frame starts it must
+      // complete within kFrameTimeoutMs.
+      bool hup = false, timed_out = false;
+      if (!stop_.wait_readable(fd, kIdleTimeoutMs, &hup, &timed_out)) return;
+      c.last_active_ms = now_ms();
       const auto deadline =
           std::chrono::steady_clock::now() + std::chrono::milliseconds(kFrameTimeoutMs);
       if (!read_exact(fd, head, 7, deadline)) return;

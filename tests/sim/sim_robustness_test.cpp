@@ -254,5 +254,31 @@ TEST(SimRobustness, AnRtuBroadcastNeverChangesAJob) {
   EXPECT_TRUE(sim.child().alive());
 }
 
+TEST(SimRobustness, IdleConnectionsAtTheCapCannotLockTheOwnerOut) {
+  // 64 connections (the cap) opened and left idle: the job's owner still gets in, and
+  // the connection idle longest is the one closed for it.
+  TempDir dir;
+  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  std::vector<int> idle;
+  for (int i = 0; i < 64; ++i) {
+    idle.push_back(connect_tcp(sim.port()));
+    ASSERT_GE(idle.back(), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // accepted in this order
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // all accepted
+  {
+    auto link = drivers::open_link(sim.address(), {2000 * slow_factor(), 3});
+    drivers::MachineClient m(*link);
+    EXPECT_EQ(m.identify().magic, protocol::kMagic);
+    EXPECT_FALSE(m.begin_job(0x77, 0x55, 2).resumed);
+  }
+  pollfd p{idle.front(), POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 5000 * slow_factor()), 1) << "the oldest idle connection is still open";
+  char c;
+  EXPECT_EQ(::recv(idle.front(), &c, 1, 0), 0);  // closed by the sim
+  for (int fd : idle) ::close(fd);
+  EXPECT_TRUE(sim.child().alive());
+}
+
 }  // namespace
 }  // namespace cloudrp::testing
