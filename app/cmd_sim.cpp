@@ -1,6 +1,7 @@
 // cloudrp sim — the simulated RP machine, in the foreground until SIGINT/SIGTERM.
 // Its panel: SIGUSR1 presses pause, SIGUSR2 resume (SimMachine::panel_pause/resume);
 // each press prints one line saying what it did.
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
@@ -53,13 +54,28 @@ void write_ready_file(const std::string& path, const std::string& address) {
   }
 }
 
+// 127.0.0.0/8, "localhost" or ::1: reachable from this host only.
+bool is_loopback(const std::string& host) {
+  if (host == "localhost" || host == "::1") return true;
+  in_addr a{};
+  return ::inet_pton(AF_INET, host.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
+}
+
 int run_sim(const SimCliOptions& o) {
   const config::MachineProfile profile = config::load_profile(o.profile);
   std::string uri_text = o.connect.empty() ? profile.connection : o.connect;
   std::string why;
   auto uri = config::parse_machine_uri(uri_text, &why);
   if (!uri) throw std::runtime_error(fmt::format("--connect '{}': {}", uri_text, why));
-  if (uri->scheme == config::UriScheme::tcp) uri->host = o.bind;  // loopback unless --bind
+  if (uri->scheme == config::UriScheme::tcp) {
+    uri->host = o.bind;  // loopback unless --bind
+    if (!is_loopback(o.bind))
+      std::fprintf(stderr,
+                   "cloudrp sim: warning: --bind %s serves beyond this host, and the protocol has "
+                   "no authentication: anyone who reaches the port can read the machine and, "
+                   "knowing the owner token it shows, change its job\n",
+                   o.bind.c_str());
+  }
   const sim::FaultPlan plan = sim::parse_fault_plan(o.faults);
 
   // Signals are taken by sigwait below; block them before any thread starts.

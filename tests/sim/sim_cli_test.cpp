@@ -76,6 +76,23 @@ TEST(SimCli, ProbePrintsATableOrOneJsonObject) {
   EXPECT_EQ(j["status"]["state"], "idle");
 }
 
+TEST(SimCli, ANonLoopbackBindIsWarnedAboutBeforeItIsBound) {
+  // 192.0.2.1 (TEST-NET-1) is no address of this host: the bind fails, nothing listens
+  // beyond loopback, and the warning has been printed first.
+  TempDir dir;
+  std::string out;
+  const int rc = run_command("timeout 20 " + exe() + " sim --profile " + SimProcess::profile_path("sim-variable") +
+                                 " --state-dir " + (dir / "st").string() +
+                                 " --connect tcp://127.0.0.1:0 --bind 192.0.2.1",
+                             &out);
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_NE(out.find("warning: --bind 192.0.2.1 serves beyond this host, and the protocol has no "
+                     "authentication"), std::string::npos) << out;
+  // On loopback: no warning.
+  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  EXPECT_EQ(sim.log().find("warning"), std::string::npos) << sim.log();
+}
+
 TEST(SimCli, StopsCleanlyOnSigterm) {
   TempDir dir;
   SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
