@@ -1,8 +1,8 @@
 // cloudrp send — plan a job for a machine, refuse what it cannot build, stream every
 // layer exactly once, resume after any failure (docs/sending.md).
 //
-//   cloudrp send JOB.cli --profile P.yaml [--connect URI] [--resume] [--dry-run]
-//                [--state-dir DIR] [--plan-only] [--give-up-s S]
+//   cloudrp send JOB.cli --profile P.yaml [--connect URI] [--resume [--continue-held]]
+//                [--dry-run] [--state-dir DIR] [--plan-only] [--give-up-s S]
 //
 // This file only wires machine/ together: profile -> spec, job check, probe, plan,
 // journal, runner; a progress bar; SIGINT -> pause or abort; --dry-run puts an
@@ -25,15 +25,17 @@
 #include "drivers/in_process_link.h"
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
+#include "drivers/protocol/state_dir_lock.h"
 #include "machine/build_plan.h"
-#include "machine/drop_platform_layer.h"
 #include "machine/identity_check.h"
 #include "machine/job_check.h"
 #include "machine/job_error.h"
 #include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
+#include "machine/layer_reading.h"
 #include "machine/spec_from_profile.h"
+#include "machine/wire_check.h"
 #include "sim/sim_machine.h"
 #include "slicer/layers/read_cli.h"
 
@@ -49,6 +51,7 @@ struct SendOptions {
   std::string connect;
   std::string state_dir;
   bool resume = false;
+  bool continue_held = false;
   bool dry_run = false;
   bool plan_only = false;
   int give_up_s = 120;
@@ -106,12 +109,13 @@ std::string hms(double s) {
 }
 
 void print_plan(const machine::BuildPlan& p, const machine::MachineSpec& m, const LayerStack& job,
-                const std::string& job_file) {
+                const std::string& job_file, const machine::LayerReading& reading) {
   fmt::print("plan: {} for {} ({})\n", job_file, m.name,
              m.variable_thickness
                  ? fmt::format("variable thickness {}..{} mm{}", m.min_thickness_mm, m.max_thickness_mm,
                                m.thickness_step_mm > 0 ? fmt::format(", step {} mm", m.thickness_step_mm) : "")
                  : fmt::format("fixed thickness {} mm", m.fixed_thickness_mm));
+  fmt::print("  reading: {}\n", reading.describe());
   if (p.mode == machine::BuildPlan::Mode::resampled) {
     fmt::print("  {} layers: the {} job layers resampled into uniform {} mm layers, {} vertices\n",
                p.layers.size(), job.size(), m.fixed_thickness_mm, p.vertices);
@@ -204,17 +208,36 @@ int run_send(const SendOptions& o) {
   const config::MachineProfile profile = config::load_profile(o.profile);
   const machine::MachineSpec spec = machine::spec_from_profile(profile);
   LayerStack job = read_cli(o.job);
-  machine::drop_platform_layer(job);
+  const machine::LayerReading reading = machine::apply_layer_reading(job);
 
   // 1. Refuse, before connecting, what the machine cannot build.
   const auto problems = machine::job_check(job, spec, {o.profile});
   if (!problems.empty())
     throw JobError(JobError::Kind::refused, machine::describe_problems(problems, spec));
   const machine::BuildPlan plan = machine::build_plan(job, spec);
-  print_plan(plan, spec, job, o.job);
+  // What would fail in the middle of the build, as far as known without the machine:
+  // content the link cannot carry, the wire's range, each layer's z in the envelope.
+  const auto unsendable = machine::wire_check(plan, spec, 0);
+  if (!unsendable.empty())
+    throw JobError(JobError::Kind::refused, machine::describe_problems(unsendable, spec));
+  print_plan(plan, spec, job, o.job, reading);
   if (o.plan_only) return 0;
 
-  // 2. The machine: an embedded simulator, or a link from the URI.
+  // 2. One controller per state directory, for the whole run: a second send or --resume
+  // of a job there refuses at once, before it connects or reads the journal.
+  std::unique_ptr<protocol::StateDirLock> lock;
+  if (!o.dry_run) {
+    const fs::path dir = !o.state_dir.empty() ? fs::path(o.state_dir) : fs::path(o.job + ".state");
+    try {
+      lock = std::make_unique<protocol::StateDirLock>(dir, "cloudrp send " + o.job);
+    } catch (const protocol::StateDirBusy& e) {
+      throw JobError(JobError::Kind::other_job,
+                     fmt::format("the send state directory {}; two controllers on one job "
+                                 "would both send its layers", e.what()));
+    }
+  }
+
+  // 3. The machine: an embedded simulator, or a link from the URI.
   // Declared in this order so that they go in reverse: link, then machine, then its files.
   std::unique_ptr<TempDir> dry_state;
   std::unique_ptr<sim::SimMachine> sim;
@@ -231,7 +254,7 @@ int run_send(const SendOptions& o) {
     link = drivers::open_link(uri, {profile.timeouts.response_ms, profile.timeouts.retries});
   }
 
-  // 3. Probe: is it the machine the profile describes?
+  // 4. Probe: is it the machine the profile describes?
   {
     drivers::MachineClient probe(*link);
     const auto mismatch = machine::identity_check(spec, probe.identify(), o.profile);
@@ -239,9 +262,14 @@ int run_send(const SendOptions& o) {
       throw JobError(JobError::Kind::refused,
                      fmt::format("{} is not the machine {} describes: ", link->describe(), o.profile) +
                          machine::describe_problems(mismatch, spec));
+    // And the machine's own limit on a layer's size, before the first layer goes.
+    const auto too_large = machine::wire_check(plan, spec, probe.status().max_layer_words);
+    if (!too_large.empty())
+      throw JobError(JobError::Kind::refused,
+                     fmt::format("{}: ", link->describe()) + machine::describe_problems(too_large, spec));
   }
 
-  // 4. The journal.
+  // 5. The journal (the lock above makes its check-then-create safe).
   const fs::path state_dir = o.dry_run ? dry_state->path / "controller"
                              : !o.state_dir.empty() ? fs::path(o.state_dir)
                                                     : fs::path(o.job + ".state");
@@ -254,11 +282,12 @@ int run_send(const SendOptions& o) {
     return 0;
   }
 
-  // 5. Stream.
+  // 6. Stream.
   machine::RunnerOptions ro;
   ro.give_up_s = o.give_up_s;
   ro.clear_fault = o.resume;
   ro.resume_held = o.resume;
+  ro.continue_held = o.continue_held;
   ro.resume_command = resume_command(o);
   ro.machine_name = fmt::format("{} ({})", spec.name, link->describe());
   app::ProgressBar bar("send");
@@ -276,6 +305,15 @@ int run_send(const SendOptions& o) {
     std::fprintf(stderr, "cloudrp send: %s\n", s.c_str());
   };
   hooks.poll = [&] { return ask_operator(bar, next, plan.layers.size()); };
+  hooks.confirm = [&](const std::string& question) {  // only on a terminal: else no
+    if (!::isatty(STDIN_FILENO) || !::isatty(STDERR_FILENO)) return false;
+    bar.finish();
+    std::fprintf(stderr, "cloudrp send: %s", question.c_str());
+    std::fflush(stderr);
+    std::string answer;
+    if (!std::getline(std::cin, answer)) return false;
+    return !answer.empty() && (answer[0] == 'y' || answer[0] == 'Y');
+  };
   const auto t0 = std::chrono::steady_clock::now();
   machine::RunResult r;
   {
@@ -310,7 +348,11 @@ CLOUDRP_COMMAND(send, 70, "Plan a job for a machine and stream it, exactly once,
                   sub.add_option("job", o->job, "the job, a CLI file")->required()->check(CLI::ExistingFile);
                   sub.add_option("--profile", o->profile, "machine profile (YAML)")->required()->check(CLI::ExistingFile);
                   sub.add_option("--connect", o->connect, "machine URI, instead of the profile's connection");
-                  sub.add_flag("--resume", o->resume, "continue the unfinished send of this job from its journal");
+                  auto* resume = sub.add_flag("--resume", o->resume, "continue the unfinished send of this job from its journal");
+                  sub.add_flag("--continue-held", o->continue_held,
+                               "with --resume: also continue a job the machine holds after a power cut "
+                               "in the middle of a layer (built again from its start), or paused at its panel")
+                      ->needs(resume);
                   sub.add_flag("--dry-run", o->dry_run, "send to an embedded simulated machine for the profile");
                   sub.add_option("--state-dir", o->state_dir, "where the journal lives (default: JOB.state/)");
                   sub.add_flag("--plan-only", o->plan_only, "check and plan, print the plan, send nothing");

@@ -1,12 +1,18 @@
 // cloudrp sim — the simulated RP machine, in the foreground until SIGINT/SIGTERM.
 // Its panel: SIGUSR1 presses pause, SIGUSR2 resume (SimMachine::panel_pause/resume);
 // each press prints one line saying what it did.
+#include <arpa/inet.h>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "app/command_registry.h"
@@ -27,17 +33,32 @@ struct SimCliOptions {
   std::string ready_file;
   int layer_time_ms = 200;
   int queue = 8;
+  std::uint32_t max_layer_words = protocol::kMaxLayerWords;
   std::vector<std::string> faults;
 };
 
+// Through a temporary of a unique name made exclusively, so two sims (or a stale name
+// left behind) never write into one file; then renamed over PATH.
 void write_ready_file(const std::string& path, const std::string& address) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << address << "\n";
-    if (!out) throw std::runtime_error(fmt::format("{}: cannot write the ready file", path));
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot write the ready file: {}", path, std::strerror(errno)));
+  const std::string line = address + "\n";
+  const bool ok = ::fchmod(fd, 0644) == 0 &&
+                  ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  ::close(fd);
+  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("{}: cannot write the ready file: {}", path, std::strerror(err)));
   }
-  std::filesystem::rename(tmp, path);
+}
+
+// 127.0.0.0/8, "localhost" or ::1: reachable from this host only.
+bool is_loopback(const std::string& host) {
+  if (host == "localhost" || host == "::1") return true;
+  in_addr a{};
+  return ::inet_pton(AF_INET, host.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
 }
 
 int run_sim(const SimCliOptions& o) {
@@ -46,7 +67,15 @@ int run_sim(const SimCliOptions& o) {
   std::string why;
   auto uri = config::parse_machine_uri(uri_text, &why);
   if (!uri) throw std::runtime_error(fmt::format("--connect '{}': {}", uri_text, why));
-  if (uri->scheme == config::UriScheme::tcp) uri->host = o.bind;  // loopback unless --bind
+  if (uri->scheme == config::UriScheme::tcp) {
+    uri->host = o.bind;  // loopback unless --bind
+    if (!is_loopback(o.bind))
+      std::fprintf(stderr,
+                   "cloudrp sim: warning: --bind %s serves beyond this host, and the protocol has "
+                   "no authentication: anyone who reaches the port can read the machine and, "
+                   "knowing the owner token it shows, change its job\n",
+                   o.bind.c_str());
+  }
   const sim::FaultPlan plan = sim::parse_fault_plan(o.faults);
 
   // Signals are taken by sigwait below; block them before any thread starts.
@@ -64,9 +93,11 @@ int run_sim(const SimCliOptions& o) {
   so.state_dir = o.state_dir;
   so.layer_time_ms = o.layer_time_ms;
   so.queue_capacity = static_cast<std::uint16_t>(o.queue);
+  so.max_layer_words = o.max_layer_words;
   so.error_at = plan.error_at;
   so.error_code = plan.error_code;
   so.power_loss_at = plan.power_loss_at;
+  so.power_loss_during = plan.power_loss_during;
   so.fault_injection = plan.any();
   so.on_commit = [&faults] { faults.on_commit(); };
   sim::SimMachine machine(profile, so);
@@ -118,6 +149,9 @@ CLOUDRP_COMMAND(sim, 80, "Run the simulated RP machine (Modbus TCP/RTU or serial
                       ->check(CLI::Range(0, 3600000))->capture_default_str();
                   sub.add_option("--queue", o->queue, "Layers the machine holds ahead of the build")
                       ->check(CLI::Range(1, 1000))->capture_default_str();
+                  sub.add_option("--max-layer-words", o->max_layer_words,
+                                 "Largest layer payload the machine takes, words (4 per vertex)")
+                      ->check(CLI::Range(16u, protocol::kMaxLayerWords))->capture_default_str();
                   sub.add_option("--ready-file", o->ready_file,
                                  "Write the bound address here once serving");
                   sub.add_option("--fault", o->faults,
@@ -128,7 +162,8 @@ CLOUDRP_COMMAND(sim, 80, "Run the simulated RP machine (Modbus TCP/RTU or serial
                                  "  error-at=N[:CODE]  machine error CODE (default 1) at layer N\n"
                                  "  corrupt-every=N    corrupt every Nth reply frame\n"
                                  "  stall-ms=M[@N]     delay replies M ms (only request N with @N)\n"
-                                 "  power-loss-at=N    die by SIGKILL after N layers built");
+                                 "  power-loss-at=N    die by SIGKILL after N layers built\n"
+                                 "  power-loss-during=N  die by SIGKILL while building layer N");
                   return [o] { return run_sim(*o); };
                 });
 

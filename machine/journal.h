@@ -1,12 +1,19 @@
 // journal.h — the send journal: what the machine confirmed, on disk, crash-safe.
 //
 // One append-only file per job in the state dir (journal_path()), JSON lines:
-//   {"journal":"cloudrp-send","version":1,"job_id":"<16 hex>","owner":"<16 hex>",
+//   {"journal":"cloudrp-send","version":2,"job_id":"<16 hex>","owner":"<16 hex>",
 //    "layers":N,"job":"part.cli","profile":"p.yaml","machine":"NAME"}     header, first
+//   {"intent":"begin"}              the controller is about to begin the job on the machine:
+//                                   written (and fsync'd) before its first begin_job, so a
+//                                   journal without it never told the machine anything
 //   {"confirmed":I}                 machine layer I was confirmed committed by the machine
 //   {"end":"done"} | {"end":"aborted"}                   the job is over, either way
 // Every record is written with one write(2) and fsync'd before the call returns, so a
 // record that is in the journal was on disk before the controller acted on it.
+// Version 2 (written since): every record, the header too, carries "crc":"<8 hex>", the
+// CRC-32 of the record's JSON without it (keys sorted, as nlohmann dumps them); a record
+// whose CRC does not match was altered and counts as damaged (torn if it is the last).
+// Version 1 journals (no CRCs) are still read.
 //
 // A crash can leave the last line torn (no newline, or unparsable bytes): reading drops
 // it (torn_tail = true) and reopen() truncates it before appending. That is safe because
@@ -42,7 +49,9 @@ struct JournalState {
   std::vector<bool> confirmed;     // size layer_count; confirmed[i]: the machine confirmed i
   std::size_t confirmed_count = 0;
   End end = End::open;
+  bool begun = false;              // the intent record is there: begin_job may have reached the machine
   bool torn_tail = false;          // a torn last record was dropped
+  bool sealed = false;             // version 2: every record carries its CRC
 
   // The first layer not confirmed (layer_count when all are).
   std::size_t next_unconfirmed() const;
@@ -57,7 +66,9 @@ JournalState read_journal(const std::filesystem::path& path);
 class Journal {
  public:
   // Start a journal for a new job, replacing any file at `path` atomically (creates the
-  // directory). Throws FormatError.
+  // directory): the header goes to a temporary of a unique name made exclusively
+  // (PATH.new-XXXXXX), fsync'd, renamed over PATH. Throws FormatError. The caller holds
+  // the state directory's lock (drivers/protocol/state_dir_lock.h) for the whole send.
   static Journal create(const std::filesystem::path& path, const JournalHeader& header);
   // Open an existing journal to go on appending (drops a torn tail). Throws FormatError.
   static Journal reopen(const std::filesystem::path& path);
@@ -75,6 +86,9 @@ class Journal {
   // Durable when it returns. Throws FormatError on a write error, std::out_of_range
   // for an index >= layer_count.
   void confirm(std::size_t index);
+  // Record the intent to begin the job on the machine (no-op if recorded). Durable when it
+  // returns; call it before the first command that changes the machine. Throws FormatError.
+  void note_begin();
   void finish(JournalState::End end);  // done or aborted
 
  private:

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -95,7 +96,8 @@ protocol::MachineState state_from(const std::string& s, const fs::path& file) {
 }
 
 // machine.json spells the pause cause as a word.
-constexpr const char* kPauseNames[] = {"none", "command", "panel", "restart", "fault_cleared"};
+constexpr const char* kPauseNames[] = {"none", "command", "panel", "restart", "fault_cleared",
+                                       "interrupted"};
 
 std::string_view pause_name(protocol::PauseCause c) {
   const auto i = static_cast<std::size_t>(c);
@@ -114,6 +116,12 @@ MachineStore::MachineStore(fs::path dir) : dir_(std::move(dir)) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) fail(dir_, "cannot create the state directory: " + ec.message());
+  try {
+    lock_ = std::make_unique<protocol::StateDirLock>(dir_, "cloudrp sim");
+  } catch (const protocol::StateDirBusy& e) {
+    throw std::runtime_error(fmt::format("the machine's state directory {}; a second machine "
+                                         "on it would rewrite the first one's job", e.what()));
+  }
   for (const char* legacy : {"commits.jsonl", "layers"})
     if (fs::exists(dir_ / legacy, ec))
       fail(dir_ / legacy, "state of an older cloudrp sim (one file per layer); this one keeps a "
@@ -128,6 +136,7 @@ MachineStore::MachineStore(fs::path dir) : dir_(std::move(dir)) {
 MachineStore::~MachineStore() {
   if (journal_fd_ >= 0) ::close(journal_fd_);
   if (log_fd_ >= 0) ::close(log_fd_);
+  if (start_fd_ >= 0) ::close(start_fd_);
 }
 
 fs::path MachineStore::journal_path(const StoredJob& job) const {
@@ -135,22 +144,33 @@ fs::path MachineStore::journal_path(const StoredJob& job) const {
 }
 
 void MachineStore::atomic_write(const fs::path& file, const std::string& bytes) {
-  const fs::path tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(tmp, std::string("open: ") + std::strerror(errno));
+  // A temporary of a unique name, created exclusively (mkostemp): nothing left at a fixed
+  // name, or pointing from it, is ever written through.
+  std::string tmp_name = file.string() + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(tmp_name.data(), O_CLOEXEC);
+  const fs::path tmp = tmp_name;
+  if (fd < 0) fail(file, std::string("cannot create a temporary file: ") + std::strerror(errno));
+  auto give_up = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail(tmp, what + ": " + std::strerror(err));
+  };
   try {
     write_all(fd, tmp, bytes.data(), bytes.size());
   } catch (...) {
     ::close(fd);
+    ::unlink(tmp.c_str());
     throw;
   }
-  if (::fsync(fd) != 0) {
-    ::close(fd);
-    fail(tmp, std::string("fsync: ") + std::strerror(errno));
-  }
+  if (::fchmod(fd, 0644) != 0) give_up("fchmod");
+  if (::fsync(fd) != 0) give_up("fsync");
   ::close(fd);
-  if (::rename(tmp.c_str(), file.c_str()) != 0)
-    fail(file, std::string("rename: ") + std::strerror(errno));
+  if (::rename(tmp.c_str(), file.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(file, std::string("rename: ") + std::strerror(err));
+  }
   fsync_dir(file.parent_path());
 }
 
@@ -192,8 +212,19 @@ LoadedState MachineStore::load() {
   }
   const fs::path lfile = dir_ / "build-log.jsonl";
   const auto built = read_lines(lfile);
+  const fs::path sfile = dir_ / "build-starts.jsonl";
+  const auto starts = read_lines(sfile);
   if (!st.job) return st;
   const std::string id = hex64(st.job->id);
+  try {
+    for (const json& s : starts)
+      if (s.value("job", "") == id && s.value("run", 0u) == st.job->run) {
+        const auto layer = s.at("layer").get<std::uint32_t>();
+        if (!st.started || layer > *st.started) st.started = layer;
+      }
+  } catch (const std::exception& e) {
+    fail(sfile, std::string("malformed line: ") + e.what());
+  }
   try {
     for (const json& b : built) {
       if (b.value("job", "") != id || b.value("run", 0u) != st.job->run) continue;
@@ -227,6 +258,12 @@ LoadedState MachineStore::load() {
   const ScannedJournal scan = scan_journal(bytes);
   if (!scan.header || scan.header->job != st.job->id || scan.header->run != st.job->run)
     fail(jfile, fmt::format("not the journal of job {} run {}", id, st.job->run));
+  if (scan.damage_at)
+    fail(jfile, fmt::format("damaged record at byte offset {} of {}, with acknowledged commits "
+                            "after it (the next valid record at offset {}): not a torn tail, so "
+                            "nothing is cut; the machine does not start on it (restore the "
+                            "file, or start on a fresh --state-dir)",
+                            *scan.damage_at, bytes.size(), scan.next_valid_at));
   for (std::size_t i = 0; i < scan.commits.size(); ++i) {
     if (scan.commits[i].index != i)
       fail(jfile, fmt::format("commit of layer {} out of order (expected {})", scan.commits[i].index, i));
@@ -234,6 +271,17 @@ LoadedState MachineStore::load() {
     if (i >= st.built.size())
       st.unbuilt.push_back(journal_payload(bytes, scan.payload_at[i], scan.commits[i].words));
   }
+  // Everything built was committed first: the build log must agree with the commits.
+  if (st.built.size() > st.commits.size())
+    fail(lfile, fmt::format("{} layers of job {} run {} are logged built, but its journal {} "
+                            "holds {} commits: the files do not belong together",
+                            st.built.size(), id, st.job->run, jfile.string(), st.commits.size()));
+  for (std::size_t i = 0; i < st.built.size(); ++i)
+    if (st.built[i].crc != st.commits[i].crc || st.built[i].z_nm != st.commits[i].z_nm)
+      fail(lfile, fmt::format("layer {} is logged built with CRC {:08x} at z {} nm, but its "
+                              "commit in {} has CRC {:08x} at z {} nm: the files do not belong "
+                              "together", i, st.built[i].crc, st.built[i].z_nm, jfile.string(),
+                              st.commits[i].crc, st.commits[i].z_nm));
   if (scan.good_end < bytes.size()) {  // a torn tail: a commit never acknowledged
     std::error_code ec;
     fs::resize_file(jfile, scan.good_end, ec);
@@ -301,6 +349,13 @@ void MachineStore::append_commit(const StoredJob& job, const CommitRecord& c,
     if (::ftruncate(journal_fd_, end) != 0) journal_torn_ = true;
     throw;
   }
+}
+
+void MachineStore::append_start(const StoredJob& job, std::uint32_t layer) {
+  const double t = std::chrono::duration<double>(
+                       std::chrono::system_clock::now().time_since_epoch()).count();
+  const json j = {{"job", hex64(job.id)}, {"run", job.run}, {"layer", layer}, {"time", t}};
+  append_line(start_fd_, dir_ / "build-starts.jsonl", j.dump() + "\n");
 }
 
 void MachineStore::append_build(const StoredJob& job, const BuildRecord& b) {

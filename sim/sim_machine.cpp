@@ -68,10 +68,12 @@ void SimMachine::restore() {
     state_ = MachineState::done;
   } else if (state_ == MachineState::building || state_ == MachineState::receiving) {
     // After a power cut: hold the job if there is anything to build.
+    // A layer started and not built was cut in half: the operator must look at it.
     if (queue_.empty())
       state_ = MachineState::receiving;
     else
-      hold(protocol::PauseCause::restart);
+      hold(st.started && *st.started == completed_ ? protocol::PauseCause::interrupted
+                                                   : protocol::PauseCause::restart);
   }
   if (state_ != st.job->state || error_ != st.job->error || pause_cause_ != st.job->pause_cause) {
     try {
@@ -174,7 +176,7 @@ std::vector<std::uint16_t> SimMachine::image(std::uint64_t client) const {
   protocol::put_u32(&w[reg::building], building_now_ ? completed_ : protocol::kNone32);
   w[reg::queue_depth] = static_cast<std::uint16_t>(queue_.size());
   w[reg::queue_capacity] = options_.queue_capacity;
-  protocol::put_u32(&w[reg::max_layer_words], protocol::kMaxLayerWords);
+  protocol::put_u32(&w[reg::max_layer_words], max_words());
   w[reg::chunk_words] = protocol::kChunkData;
   const auto it = results_.find(client);
   const ClientResult r = it == results_.end() ? ClientResult{} : it->second;
@@ -314,8 +316,8 @@ SimMachine::Outcome SimMachine::chunk(std::span<const std::uint16_t> w) {
     return {Result::chunk_gap, 0};
   }
   if (offset > staged_.size()) return {Result::chunk_gap, static_cast<std::uint32_t>(staged_.size())};
-  if (std::uint64_t{offset} + data.size() > protocol::kMaxLayerWords)
-    return {Result::too_large, protocol::kMaxLayerWords};
+  if (std::uint64_t{offset} + data.size() > max_words())
+    return {Result::too_large, max_words()};
   if (offset + data.size() > staged_.size()) staged_.resize(offset + data.size());
   std::copy(data.begin(), data.end(), staged_.begin() + offset);
   return {Result::ok, 0};
@@ -354,7 +356,7 @@ SimMachine::Outcome SimMachine::commit(std::uint64_t owner, std::uint32_t index,
   if (state_ == MachineState::fault) return {Result::faulted, static_cast<std::uint32_t>(error_)};
   if (index != next) return {Result::out_of_sequence, next};
   if (index >= job_->layer_count) return {Result::beyond_job, job_->layer_count};
-  if (words > protocol::kMaxLayerWords) return {Result::too_large, protocol::kMaxLayerWords};
+  if (words > max_words()) return {Result::too_large, max_words()};
   if (staged_index_ != index || staged_.size() != words)
     return {Result::length_mismatch,
             staged_index_ == index ? static_cast<std::uint32_t>(staged_.size()) : 0};
@@ -447,6 +449,32 @@ void SimMachine::worker() {
     }
     const std::uint64_t gen = generation_;
     building_now_ = true;
+    {  // "layer `index` started", on disk before the build begins (outside the lock)
+      const StoredJob job = *job_;
+      std::optional<std::string> failed;
+      lock.unlock();
+      try {
+        store_.append_start(job, index);
+      } catch (const std::exception& e) {
+        failed = e.what();
+      }
+      lock.lock();
+      if (stopping_ || generation_ != gen) {
+        building_now_ = false;
+        if (stopping_) return;
+        continue;
+      }
+      if (failed) {
+        building_now_ = false;
+        enter_storage_fault(std::runtime_error(*failed));
+        continue;
+      }
+      if (options_.power_loss_during == static_cast<std::int64_t>(index)) {
+        std::fprintf(stderr, "cloudrp sim: power-loss-during=%u: dying in the middle of the layer\n", index);
+        std::fflush(stderr);
+        ::kill(::getpid(), SIGKILL);
+      }
+    }
     wake_.wait_for(lock, std::chrono::milliseconds(options_.layer_time_ms),
                    [&] { return stopping_ || generation_ != gen; });
     if (stopping_ || generation_ != gen) {  // stopping, aborted, or a new job began

@@ -242,7 +242,7 @@ TEST(JobRunner, APanelPauseIsLeftToTheOperatorWhoIsToldHowToRelease) {
   EXPECT_GE(held_reports, 40u);
   EXPECT_TRUE(any_contains(notices, "paused at the machine (at the machine's panel"));
   EXPECT_TRUE(any_contains(notices, "press resume there or run `cloudrp send job.cli --profile "
-                                    "p.yaml --resume`"));
+                                    "p.yaml --resume --continue-held`"));
   EXPECT_TRUE(any_contains(notices, "the machine runs the job again"));
   std::size_t told = 0;
   for (const auto& s : notices) told += s.find("press resume there") != std::string::npos;
@@ -265,6 +265,9 @@ TEST(JobRunner, APauseAfterTheMachinesRestartIsResumedByTheRunner) {
       j.confirm(i);
     }
   }
+  // The cut came before the machine started layer 0 (its start never reached the disk):
+  // nothing was half built, so the restart is the runner's to resume.
+  fs::remove(b.dir.path / "m" / "build-starts.jsonl");
   auto m = b.machine("m");
   EXPECT_EQ(m->snapshot().state, protocol::MachineState::paused);
   EXPECT_EQ(m->snapshot().pause_cause, protocol::PauseCause::restart);
@@ -307,7 +310,8 @@ TEST(JobRunner, HoldsOtherThanARestartWaitForTheOperatorOrForResume) {
   }
   EXPECT_EQ(m->snapshot().state, protocol::MachineState::paused);
   EXPECT_EQ(m->snapshot().pause_cause, protocol::PauseCause::command);
-  // A panel hold made while no controller runs is released by `send --resume`.
+  // A panel hold made while no controller runs: `send --resume` alone explains it and
+  // leaves it; with the operator's word (--continue-held, or yes on a terminal) it goes.
   EXPECT_EQ(m->panel_pause(), "paused at the panel");
   RunnerOptions ro = quick();
   ro.resume_held = true;
@@ -315,8 +319,90 @@ TEST(JobRunner, HoldsOtherThanARestartWaitForTheOperatorOrForResume) {
   std::vector<std::string> notices;
   RunnerHooks h;
   h.notice = [&](const std::string& s) { notices.push_back(s); };
+  int asked = 0;
+  h.confirm = [&](const std::string&) { ++asked; return false; };  // the operator says no
+  EXPECT_EQ(run_job(*link, b.plan, j, ro, h).outcome, RunResult::Outcome::paused);
+  EXPECT_EQ(asked, 1);
+  EXPECT_TRUE(any_contains(notices, "held at the machine's panel")) << notices.back();
+  EXPECT_TRUE(any_contains(notices, "--continue-held")) << notices.back();
+  EXPECT_EQ(m->snapshot().pause_cause, protocol::PauseCause::panel);
+  h.confirm = [&](const std::string&) { ++asked; return true; };  // now yes
   EXPECT_EQ(run_job(*link, b.plan, j, ro, h).outcome, RunResult::Outcome::done);
-  EXPECT_TRUE(any_contains(notices, "the machine held the job (paused at the machine's panel); "
-                                    "resuming at layer"));
+  EXPECT_TRUE(any_contains(notices, "continuing at layer"));
+  EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
+}
+
+TEST(JobRunner, AJobBegunWithNoConfirmationYetIsNotBegunAgainOnAMachineWithoutIt) {
+  // The journal lags the machine by one acknowledgement: a controller that began the job
+  // and died before any confirmation reached its journal may have had layer 0 built. A
+  // machine that then has no record of the job (it lost its state) is not given it again.
+  Bench b;
+  {
+    auto m = b.machine("m1");
+    auto link = drivers::open_in_process_link(*m);
+    Journal j = b.new_journal();
+    RunnerHooks h;
+    h.poll = [] { return OperatorRequest::pause; };  // stop right after begin_job, before layer 0
+    const RunResult r = run_job(*link, b.plan, j, quick(), h);
+    ASSERT_EQ(r.outcome, RunResult::Outcome::paused);
+    ASSERT_EQ(j.state().confirmed_count, 0u);
+    EXPECT_TRUE(j.state().begun);
+  }
+  auto m = b.machine("m2");  // another state dir: the machine lost its record
+  auto link = drivers::open_in_process_link(*m);
+  Journal j = Journal::reopen(b.journal_file());
+  EXPECT_TRUE(j.state().begun);
+  try {
+    run_job(*link, b.plan, j, quick());
+    FAIL() << "expected JobError: the job was begun again on a machine that lost it";
+  } catch (const JobError& e) {
+    EXPECT_EQ(e.kind(), JobError::Kind::inconsistent);
+    EXPECT_NE(std::string(e.what()).find("began the job on the machine, but the machine has no record of it"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(b.journal_file().string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(m->snapshot().job_id, 0u) << "begin_job was sent";
+  EXPECT_TRUE(b.log("m2").empty());
+}
+
+TEST(JobRunner, TheIntentIsOnDiskBeforeTheMachineHearsOfTheJob) {
+  Bench b;
+  auto m = b.machine("m");
+  auto link = drivers::open_in_process_link(*m);
+  Journal j = b.new_journal();
+  EXPECT_FALSE(j.state().begun);
+  bool checked = false;
+  RunnerHooks h;
+  h.poll = [&] {  // asked first right after begin_job: the intent must be on disk by then
+    if (!checked) {
+      checked = true;
+      const JournalState s = read_journal(b.journal_file());
+      EXPECT_TRUE(s.begun) << "begin_job went before the intent was recorded";
+      EXPECT_EQ(m->snapshot().job_id, b.id);
+    }
+    return OperatorRequest::none;
+  };
+  const RunResult r = run_job(*link, b.plan, j, quick(), h);
+  EXPECT_EQ(r.outcome, RunResult::Outcome::done);
+  EXPECT_TRUE(checked);
+  // One intent record, before every confirmation.
+  const std::string text = slurp(b.journal_file());
+  const auto intent = text.find("\"intent\":\"begin\"");
+  ASSERT_NE(intent, std::string::npos) << text;
+  EXPECT_EQ(text.find("intent", intent + 10), std::string::npos) << text;
+  EXPECT_LT(intent, text.find("{\"confirmed\":0,")) << text;
+}
+
+TEST(JobRunner, AJournalThatNeverBeganTheJobBeginsItOnResume) {
+  // The controller died after writing the journal's header, before begin_job: the
+  // machine was told nothing, so the resumed send begins the job and builds it all.
+  Bench b;
+  { Journal j = b.new_journal(); }
+  auto m = b.machine("m");
+  auto link = drivers::open_in_process_link(*m);
+  Journal j = Journal::reopen(b.journal_file());
+  EXPECT_FALSE(j.state().begun);
+  const RunResult r = run_job(*link, b.plan, j, quick());
+  EXPECT_EQ(r.outcome, RunResult::Outcome::done);
   EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
 }
