@@ -98,9 +98,12 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.distance = std::numeric_limits<double>::infinity();
     return s;
   }
-  std::size_t i = 0;
-  double d2 = 0;
-  tree_.knn(q.data(), 1, &i, &d2);
+  constexpr std::size_t kProbe = 8;
+  std::size_t idx[kProbe];
+  double dd[kProbe];
+  const std::size_t m = tree_.knn(q.data(), kProbe, idx, dd);
+  const std::size_t i = idx[0];
+  const double d2 = dd[0];
   s.distance = std::sqrt(d2);
   const Plane& pl = plane(i);
   // Past a boundary point, on the open side (not clearly behind it, toward its
@@ -113,11 +116,19 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
       return s;
     }
   }
-  if (!pl.planar) return s;
-  const Eigen::Vector3d v = q - pl.centre;
-  const double along = pl.normal.dot(v);
-  const double tangential2 = v.squaredNorm() - along * along;
-  if (tangential2 <= pl.radius2) s.distance = std::fabs(along);
+  // The nearest planar neighbourhood that q projects into, among its nearest points'
+  // (near an edge the nearest point's own is not planar, but a face's next to it is).
+  for (std::size_t j = 0; j < m; ++j) {
+    const Plane& pj = j == 0 ? pl : plane(idx[j]);
+    if (!pj.planar) continue;
+    const Eigen::Vector3d v = q - pj.centre;
+    const double along = pj.normal.dot(v);
+    const double tangential2 = v.squaredNorm() - along * along;
+    if (tangential2 <= pj.radius2) {
+      s.distance = std::fabs(along);
+      break;
+    }
+  }
   return s;
 }
 

@@ -2,19 +2,20 @@
 // point in space to the surface a point cloud samples.
 //
 // Input: the cloud (#P by 3, mm, build coordinates). Model (the usual cloud-to-cloud
-// local model, as CloudCompare's "local model" distance): for a query q, find the
-// nearest cloud point p; fit the least-squares plane to p's k nearest points (centroid
-// c, unit normal n, radius r = distance from p to its k-th neighbour). When that
-// neighbourhood is planar (surface variation λ0 / (λ0+λ1+λ2) <= max_variation) and q
-// projects onto the plane within r of c, the distance is |n·(q − c)|; otherwise — q
-// beyond the neighbourhood, or p on a sharp edge or corner where no plane fits — it is
-// the point distance |q − p|.
+// local model, as CloudCompare's "local model" distance): for a query q, take its 8
+// nearest cloud points p_j, nearest first; for each, the least-squares plane of p_j's k
+// nearest points (centroid c, unit normal n, radius r = distance from p_j to its k-th
+// neighbour). The first that is planar (surface variation λ0 / (λ0+λ1+λ2) <=
+// max_variation) and onto which q projects within r of c gives the distance |n·(q − c)|;
+// if none does — q beyond every neighbourhood, or at a sharp edge or corner where no
+// plane fits — it is the point distance |q − p_0|. (Near an edge the nearest point's own
+// neighbourhood straddles both faces; a face's plane next to it still measures.)
 //
 // What it does with noise: the plane averages k points, so noise of σ adds about σ/√k
 // to a distance measured in a plane, and about σ where the point distance is used. With
-// sharp edges: the neighbourhood there is not planar, so the point distance is used,
-// which overestimates the true distance by at most about the point spacing (never
-// underestimates: a tilted plane across an edge would). Both are approximations of the
+// sharp edges: a neighbourhood across the edge is not planar and is never used (a tilted
+// plane across an edge would underestimate); the faces' planes on either side measure,
+// and where none reaches, the point distance overestimates by at most about the spacing. Both are approximations of the
 // distance to the (unknown) surface and are documented as such in docs/slicing.md.
 //
 // Openings of the scan: a scan is often open (the face an object stood on, an occluded

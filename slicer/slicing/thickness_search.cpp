@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <memory>
 #include <mutex>
+#include <unordered_map>
 
 namespace cloudrp {
 
@@ -149,10 +150,35 @@ CapDemands ThicknessSearch::cap_demands(const HalfSlabs& slab, bool top, double 
   // (A flat point demands its side wherever the wall region puts it on the other: being
   // near some cap of the solid as it stands is not enough, as that cap may be a region
   // the scanned surface is nowhere near.)
-  for (std::size_t i : slab.flat) {
+  // Decided per raster cell, not per point: a face that is horizontal within noise lies
+  // at one height, its points scattered either side of it; the cell's mean height and
+  // its points' majority facing say on which side of the mid-plane the face is.
+  struct Cell {
+    double z = 0;
+    int n = 0, up = 0;
+  };
+  const double cell = p_.contour.cap_cell;
+  auto key = [&](const Eigen::Vector2d& q) {
+    return (static_cast<std::int64_t>(std::floor(q.x() / cell)) << 32) ^
+           (static_cast<std::int64_t>(std::floor(q.y() / cell)) & 0xffffffff);
+  };
+  std::unordered_map<std::int64_t, Cell> cells;
+  cells.reserve(slab.flat.size());
+  std::vector<std::uint8_t> up_of(slab.flat.size());
+  for (std::size_t j = 0; j < slab.flat.size(); ++j) {
+    const std::size_t i = slab.flat[j];
     const Eigen::Vector2d q = cloud_.xy(i);
-    const bool up = top || in_below(q);
-    const bool inside = up == (cloud_.z(i) >= zm);
+    up_of[j] = top || in_below(q);
+    Cell& c = cells[key(q)];
+    c.z += cloud_.z(i);
+    ++c.n;
+    c.up += up_of[j];
+  }
+  for (std::size_t j = 0; j < slab.flat.size(); ++j) {
+    const Eigen::Vector2d q = cloud_.xy(slab.flat[j]);
+    const Cell& c = cells[key(q)];
+    const bool up = 2 * c.up >= c.n;
+    const bool inside = up == (c.z / c.n >= zm);
     if (walls.region->contains(q) != inside) put(q, inside);
   }
   for (std::size_t i : slab.bottom_caps) {
@@ -377,6 +403,37 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
     lo = eval1(t_first);
     if (!lo.ok) hi = lo.t;
   }
+  if (!lo.ok) {
+    // Even the start failed: try the minimum and, near the top, the top layer's own cap,
+    // which may hold what no thinner layer can.
+    const bool try_top = remaining <= p_.max_layer;
+    auto [thin, whole] = eval2(p_.min_layer, try_top ? remaining : p_.min_layer);
+    if (thin.ok || !try_top || !whole.ok || !whole.top) {
+      lo = std::move(thin);
+    } else {
+      lo = std::move(whole);
+      hi = -1;
+    }
+    // Neither: thinner is not always easier once the part's own surface is judged (a
+    // face horizontal within noise is split by a thin slab's mid-plane; a thicker slab
+    // puts it clearly on one side). Probe thicker slabs, ×4 apart, up to the largest
+    // allowed; the first that holds is grown and bracketed from as usual.
+    if (!lo.ok) {
+      for (double t = 4.0 * p_.min_layer; t < t_cap; t *= 16.0) {
+        auto [a, b] = eval2(t, std::min(t_cap, 4.0 * t));
+        if (a.ok) {
+          hi = b.ok ? -1 : b.t;
+          lo = std::move(b.ok ? b : a);
+          break;
+        }
+        if (b.ok) {
+          lo = std::move(b);
+          hi = -1;
+          break;
+        }
+      }
+    }
+  }
   if (lo.ok && hi < 0) {
     // Grow: two steps at a time.
     auto next = [&](double t) { return std::min(p_.max_layer, std::max(t * p_.grow, t + p_.min_layer)); };
@@ -396,17 +453,6 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
       }
       if (b.t <= lo.t) break;
       lo = std::move(b);
-    }
-  } else if (!lo.ok) {
-    // Even the start failed: try the minimum and, near the top, the top layer's own cap,
-    // which may hold what no thinner layer can.
-    const bool try_top = remaining <= p_.max_layer;
-    auto [thin, whole] = eval2(p_.min_layer, try_top ? remaining : p_.min_layer);
-    if (thin.ok || !try_top || !whole.ok || !whole.top) {
-      lo = std::move(thin);
-    } else {
-      lo = std::move(whole);
-      hi = -1;
     }
   }
   if (lo.ok && hi > 0) {
