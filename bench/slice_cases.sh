@@ -72,7 +72,7 @@ load_ms=$("$CLOUDRP" info "$cow" --json | /usr/bin/python3 -c 'import json,sys; 
 rc=0
 /usr/bin/time -f "%e %M" -o "$OUT/cow-$METHOD.time" "$CLOUDRP" slice "$cow" -o "$OUT/cow-$METHOD.cli" \
   --tol 0.7 --min-layer 0.1 --method "$METHOD" --report "$OUT/cow-$METHOD.json" >/dev/null 2>"$OUT/cow-$METHOD.err" || rc=$?
-read -r wall rss_kb <"$OUT/cow-$METHOD.time"
+read -r wall rss_kb < <(tail -n 1 "$OUT/cow-$METHOD.time")  # (time adds a line on a non-zero exit)
 read -r layers over err perr pok < <(/usr/bin/python3 -c "import json; t=json.load(open('$OUT/cow-$METHOD.json'))['totals']; print(t['layers'], t['points_over_tol'], round(t['max_err_3d'],4), round(t['part_err_max'],4), int(t['part_to_scan_within_tol']))")
 ratio=$(/usr/bin/python3 -c "print(round($wall/$info_s,1))")
 rss_mb=$((rss_kb / 1024))

@@ -59,9 +59,10 @@ void expect_sound(const SliceResult& r, double tol, bool part_to_scan = true, st
   for (std::size_t k = 0; k < r.stack.size(); ++k) {
     if (unheld(k)) continue;
     EXPECT_LE(r.stack.layers[k].err_3d, tol) << "scan -> part, layer " << k;
-    if (part_to_scan)
+    if (part_to_scan) {
       EXPECT_LE(e.layers[k].all().worst, tol) << "part -> scan, layer " << k << " at "
                                               << e.layers[k].all().where.transpose();
+    }
   }
   // Material, not specks: no loop of mean width under ε/2.
   for (std::size_t k = 0; k < r.stack.size(); ++k)
