@@ -58,7 +58,11 @@ void expect_sound(const SliceResult& r, double tol, bool part_to_scan = true, st
   const PartSurfaceError e = measure_part_surface_error(r.stack, scan, report_surface_params(tol));
   for (std::size_t k = 0; k < r.stack.size(); ++k) {
     if (unheld(k)) continue;
-    EXPECT_LE(r.stack.layers[k].err_3d, tol) << "scan -> part, layer " << k;
+    // A layer's points near its top may be left to the cap of the layer above; above an
+    // unheld layer that cap may not come.
+    if (!unheld(k + 1)) {
+      EXPECT_LE(r.stack.layers[k].err_3d, tol) << "scan -> part, layer " << k;
+    }
     if (part_to_scan) {
       EXPECT_LE(e.layers[k].all().worst, tol) << "part -> scan, layer " << k << " at "
                                               << e.layers[k].all().where.transpose();
@@ -68,7 +72,7 @@ void expect_sound(const SliceResult& r, double tol, bool part_to_scan = true, st
   for (std::size_t k = 0; k < r.stack.size(); ++k)
     for (const Contour& c : r.stack.layers[k].contours) {
       const double width = 2.0 * std::fabs(signed_area_mm2(c.points)) / test::perimeter_mm({c.points});
-      EXPECT_GE(width, 0.5 * tol) << "sliver in layer " << k;
+      EXPECT_GE(width, 0.5 * tol - 1e-6) << "sliver in layer " << k;  // drop_slivers keeps >= ε/2
     }
   for (std::size_t k = 0; k < r.stack.size(); ++k) {
     Paths paths;
