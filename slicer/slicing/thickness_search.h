@@ -1,5 +1,6 @@
 // thickness_search.h — build the layer stack from the bottom, each layer as thick as it
-// can be while its points stay within ε of the layered solid.
+// can be while the tolerance holds both ways: its points within ε of the layered solid,
+// and its own surface within ε of the scanned surface.
 //
 // For the layer starting at z_b:
 //  1. Rough slicing (thesis §3.1): the thickest slab whose two halves meet the
@@ -9,8 +10,13 @@
 //     the true 3D distance of every point of the slab to the layered solid made of the
 //     layers below and the candidate (layered_solid.h, without a cap on the candidate's
 //     top unless it is the top layer, which keeps the measure conservative for the layers
-//     still to come). Starting from the rough thickness (or the last layer's, if
-//     thicker), grow while the layer holds, then narrow the bracket between the thickest
+//     still to come); and, when params.scan is set, the candidate's own surface — walls
+//     over the full slab, the cap on its bottom plane against the layer below, its top
+//     cap if it is the top layer — against the scanned surface (part_surface_error.h).
+//     A wall that fails is moved toward the surface (ε/4, ε/2) and judged again.
+//     Starting from the rough thickness (or the last layer's, if thicker), grow while
+//     the layer holds (when even the minimum fails, thicker slabs are probed ×4 apart:
+//     thinner is not always easier for the part's own surface), then narrow the bracket between the thickest
 //     that held and the thinnest that failed to `precision`. Candidates are judged two at
 //     a time, in parallel — the same two whatever the thread count, so the result does
 //     not depend on it.
@@ -25,8 +31,9 @@
 //  flagged (within_tol = false): the report shows it, nothing hides it.
 //
 // Thickness limits: [min_layer, max_layer]; with a machine step, every layer top lies
-// on the grid z_platform + m·step. The top layer reaches the highest point (its top is
-// the highest point, or above it when the minimum thickness or the step demands).
+// on the grid z_platform + m·step. A candidate whose top lies within ε under the highest
+// point is the top layer (its top cap holds the points above it; a cap at the very
+// highest point would stand a rim's height above a dome).
 #pragma once
 
 #include <cstddef>
