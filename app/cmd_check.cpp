@@ -57,9 +57,7 @@ int run_check(const CheckOptions& o) {
 
   nlohmann::json invalid = nlohmann::json::array();
   for (std::size_t k = 0; k < stack.size(); ++k) {
-    Paths paths;
-    for (const Contour& c : stack.layers[k].contours) paths.push_back(c.points);
-    for (const std::string& problem : contour_problems(paths, 5))
+    for (const std::string& problem : contour_problems(contour_paths(stack.layers[k]), 5))
       invalid.push_back({{"layer", k}, {"problem", problem}});
   }
   const bool part_ok = part.total.worst <= o.tol;

@@ -7,15 +7,6 @@
 
 namespace cloudrp {
 
-namespace {
-Paths contour_paths(const Layer& l) {
-  Paths p;
-  p.reserve(l.contours.size());
-  for (const Contour& c : l.contours) p.push_back(c.points);
-  return p;
-}
-}  // namespace
-
 LayeredSolid::LayeredSolid(const LayerStack& stack) : z_platform_(stack.z_platform) {
   tops_.reserve(stack.size());
   regions_.resize(stack.size());

@@ -241,15 +241,6 @@ LayerSurfaceError layer_surface_error(const Paths& below, const Paths& region, d
   return e;
 }
 
-namespace {
-Paths region_of(const Layer& layer) {
-  Paths p;
-  p.reserve(layer.contours.size());
-  for (const Contour& c : layer.contours) p.push_back(c.points);
-  return p;
-}
-}  // namespace
-
 PartSurfaceParams report_surface_params(double tol) {
   PartSurfaceParams p;
   p.tol = tol;
@@ -264,7 +255,7 @@ PartSurfaceError measure_part_surface_error(const LayerStack& stack, const ScanS
   out.layers.resize(stack.size());
   Paths below;
   for (std::size_t k = 0; k < stack.size(); ++k) {
-    Paths region = region_of(stack.layers[k]);
+    Paths region = contour_paths(stack.layers[k]);
     out.layers[k] = layer_surface_error(below, region, stack.z_bottom(k), stack.layers[k].z_top,
                                         k + 1 == stack.size(), scan, params);
     const SurfacePatchError all = out.layers[k].all();

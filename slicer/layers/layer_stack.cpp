@@ -4,6 +4,13 @@
 
 namespace cloudrp {
 
+Paths contour_paths(const Layer& layer) {
+  Paths p;
+  p.reserve(layer.contours.size());
+  for (const Contour& c : layer.contours) p.push_back(c.points);
+  return p;
+}
+
 std::size_t layer_at(const LayerStack& stack, double z_mm) {
   const auto& L = stack.layers;
   if (L.empty() || z_mm < stack.z_platform || z_mm > L.back().z_top) return L.size();

@@ -71,4 +71,7 @@ struct LayerStack {
 // The top layer's slab is closed at the top. Binary search, O(log n).
 std::size_t layer_at(const LayerStack& stack, double z_mm);
 
+// The layer's closed contours as a region (its paths, in order).
+Paths contour_paths(const Layer& layer);
+
 }  // namespace cloudrp

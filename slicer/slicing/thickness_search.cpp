@@ -164,18 +164,15 @@ CapDemands ThicknessSearch::cap_demands(const HalfSlabs& slab, bool top, double 
   };
   std::unordered_map<std::int64_t, Cell> cells;
   cells.reserve(slab.flat.size());
-  std::vector<std::uint8_t> up_of(slab.flat.size());
-  for (std::size_t j = 0; j < slab.flat.size(); ++j) {
-    const std::size_t i = slab.flat[j];
+  for (std::size_t i : slab.flat) {
     const Eigen::Vector2d q = cloud_.xy(i);
-    up_of[j] = top || in_below(q);
     Cell& c = cells[key(q)];
     c.z += cloud_.z(i);
     ++c.n;
-    c.up += up_of[j];
+    c.up += top || in_below(q) ? 1 : 0;
   }
-  for (std::size_t j = 0; j < slab.flat.size(); ++j) {
-    const Eigen::Vector2d q = cloud_.xy(slab.flat[j]);
+  for (std::size_t i : slab.flat) {
+    const Eigen::Vector2d q = cloud_.xy(i);
     const Cell& c = cells[key(q)];
     const bool up = 2 * c.up >= c.n;
     const bool inside = up == (c.z / c.n >= zm);
