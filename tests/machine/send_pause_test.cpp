@@ -19,6 +19,12 @@ nlohmann::json probe(const std::string& uri, const fs::path& dir) {
   return r.code == 0 ? nlohmann::json::parse(r.out)["status"] : nlohmann::json();
 }
 
+// Paused at the panel and no layer in the build: what is built is what stays built.
+bool held_and_idle(const nlohmann::json& s) {
+  return s.is_object() && s.value("pause_cause", std::string()) == "panel" && s.contains("building") &&
+         s["building"].is_null();
+}
+
 }  // namespace
 
 TEST(SendPause, APanelPauseIsHeldUntilTheOperatorResumesAtTheMachine) {
@@ -45,6 +51,7 @@ TEST(SendPause, APanelPauseIsHeldUntilTheOperatorResumesAtTheMachine) {
 
   // The controller leaves the hold alone: over a while the machine stays paused at the
   // panel and builds nothing.
+  ASSERT_TRUE(wait_until([&] { return held_and_idle(probe(uri, d.path)); }, 60s));
   const nlohmann::json first = probe(uri, d.path);
   EXPECT_EQ(first["state"], "paused");
   EXPECT_EQ(first["pause_cause"], "panel");
@@ -86,7 +93,9 @@ TEST(SendPause, SendResumeReleasesAPanelHoldMadeWhileNoControllerRanOnlyWithTheO
     ctl.wait(30s);
   }
   sim.process().kill(SIGUSR1);
-  ASSERT_TRUE(wait_until([&] { return probe(uri, d.path)["pause_cause"] == "panel"; }, 60s));
+  // Held, and the layer that was in the build when pause was pressed has finished (the
+  // panel lets it finish; on a loaded machine that can take longer than its 40 ms).
+  ASSERT_TRUE(wait_until([&] { return held_and_idle(probe(uri, d.path)); }, 60s));
   std::vector<std::string> resume = send;
   resume.push_back("--resume");
   // --resume alone: a hold made at the panel needs the operator's word; explained, kept.
@@ -94,8 +103,7 @@ TEST(SendPause, SendResumeReleasesAPanelHoldMadeWhileNoControllerRanOnlyWithTheO
   EXPECT_EQ(asked.code, 3) << asked.out << asked.err;
   EXPECT_NE(asked.err.find("held at the machine's panel"), std::string::npos) << asked.err;
   EXPECT_NE(asked.err.find("--resume --continue-held"), std::string::npos) << asked.err;
-  // Still held: the layer in the build when pause was pressed has long finished (40 ms),
-  // and nothing is built after it.
+  // Still held: nothing is built after the layer that was in the build.
   const std::size_t built = count_lines(log);
   EXPECT_EQ(probe(uri, d.path)["pause_cause"], "panel");
   EXPECT_EQ(count_lines(log), built);
