@@ -126,6 +126,9 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     const double tangential2 = v.squaredNorm() - along * along;
     if (tangential2 <= pj.radius2) {
       s.distance = std::fabs(along);
+      s.in_plane = true;
+      s.normal = pj.normal;
+      s.signed_distance = along;
       break;
     }
   }

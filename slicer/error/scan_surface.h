@@ -54,6 +54,12 @@ struct ScanSurfaceParams {
 struct ScanSample {
   double distance = 0.0;   // mm
   bool unscanned = false;  // beyond the scan's boundary: no data to compare with
+  // When a local plane measured the distance: its unit normal (either sense) and the
+  // signed distance along it, normal·(q − centre) (|signed| == distance). Otherwise
+  // in_plane is false (the point distance was used) and these are zero.
+  bool in_plane = false;
+  Eigen::Vector3d normal{0, 0, 0};
+  double signed_distance = 0.0;  // mm
 };
 
 class ScanSurface {

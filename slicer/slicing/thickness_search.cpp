@@ -2,6 +2,7 @@
 
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/geometry/region_ops.h"
+#include "slicer/slicing/wall_centring.h"
 
 #include <fmt/format.h>
 #include <tbb/parallel_invoke.h>
@@ -287,12 +288,16 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   // surface there, shrink; outside: grow. A part sample beyond ε whose nearest scanned
   // point lies inside the region: shrink; outside: grow.
   int direction = 0;
+  double miss = 0;  // how far the first failure found lies from the other surface, mm
   auto judge = [&](const Paths& contours, const RegionIndex& region) {
     c.part = {};
     direction = 0;
+    miss = std::numeric_limits<double>::infinity();
     if (!(!contours.empty() || slab.points == 0 || c.top)) return false;
     if (!holds(zt, c.top, strict, {zt, &region}, c.pending, failed_at)) {
       direction = region.contains(cloud_.xy(failed_at)) ? -1 : 1;
+      const LayeredSolid::ExtraLayer layer{zt, &region};
+      miss = solid_.distance(cloud_.xyz(failed_at), {solid_.size(), c.top}, 0.0, &layer);
       return false;
     }
     if (!p_.scan) return true;
@@ -305,6 +310,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), contours, z_, zt, c.top,
                                  *p_.scan, sp);
     if (c.part.all().holds(p_.tol)) return true;
+    miss = c.part.all().worst;
     if (!c.part.walls.holds(p_.tol)) {
       const Eigen::Vector3d s = p_.scan->nearest(c.part.walls.where);
       direction = region.contains({s.x(), s.y()}) ? -1 : 1;
@@ -316,6 +322,36 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   // A wall at the surface's mid-height crossing is not the best wall over a curved slab
   // (a sphere's slab near its equator bulges past it): where a wall is what fails, move
   // it the way the failure asks, by ε/4 then ε/2, and judge again.
+  // First each vertex to its own best place against the scanned surface's planes
+  // (wall_centring.h); then, if a wall still fails, the whole region moved.
+  // (Only where the miss is one such a move can make up.)
+  if (!c.ok && p_.scan && !c.contours.empty() && miss <= 1.5 * p_.tol) {
+    WallCentringParams wp;
+    wp.max_move = 0.5 * p_.tol;
+    wp.reach = 3.0 * p_.tol;
+    wp.height_step = 0.5 * p_.tol;
+    wp.spacing = p_.tol;
+    wp.simplify_tol = p_.tol / 16;
+    Paths centred = centre_walls(c.contours, z_, zt, *p_.scan, wp);
+    if (p_.sliver_width > 0) centred = drop_slivers(centred, p_.sliver_width);
+    if (!contour_problems(centred, 1).empty()) centred = separate_touching(centred);
+    auto centred_region = std::make_unique<RegionIndex>(centred);
+    const int unmoved_direction = direction;
+    const bool centred_ok = judge(centred, *centred_region);
+    if (trace_) {
+      const SurfacePatchError pe = c.part.all();
+      std::fprintf(stderr, "    centred t=%.4f -> %s part %.4f at (%.3f %.3f %.3f) walls %.4f bottom %.4f\n", c.t,
+                   centred_ok ? "holds" : "fails", pe.worst, pe.where.x(), pe.where.y(), pe.where.z(),
+                   c.part.walls.worst, c.part.bottom_cap.worst);
+    }
+    if (centred_ok) {
+      c.contours = std::move(centred);
+      region = std::move(centred_region);
+      c.ok = true;
+    } else {
+      direction = unmoved_direction;  // what the unmoved walls asked, for the moves below
+    }
+  }
   if (!c.ok && direction != 0 && !c.contours.empty()) {
     const double sign = direction;
     const Paths unmoved = c.contours;
