@@ -64,6 +64,16 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
     pl.boundary = gap > p_.boundary_gap;
     pl.gap = std::cos(mid) * u + std::sin(mid) * v;
   }
+  // Noise as large as the spacing (a row of points on the edge of a scan, jittered
+  // across it) closes the angular gap of a point on the edge; the shift of its
+  // neighbourhood's centroid away from it, in the tangent plane, still shows (about 0.42
+  // of the radius for a half-disc, near zero inside).
+  const Eigen::Vector3d shift = c - q;
+  const Eigen::Vector2d in_plane(shift.dot(u), shift.dot(v));
+  if (!pl.boundary && in_plane.norm() > p_.boundary_shift * std::sqrt(pl.radius2)) {
+    pl.boundary = true;
+    pl.gap = -(in_plane.x() * u + in_plane.y() * v).normalized();
+  }
   return pl;
 }
 
@@ -108,10 +118,16 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   const Plane& pl = plane(i);
   // Past a boundary point, on the open side (not clearly behind it, toward its
   // neighbours): beyond its neighbourhood, or beside its edge farther than noise.
-  if (pl.boundary) {
-    const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(i)).transpose();
+  // A query beyond the nearest point's neighbourhood asks the same of its other nearest
+  // points: with noise as large as the spacing, the point nearest to a query past an
+  // open edge is often one a row inside the edge, not on it.
+  const std::size_t asked = d2 > pl.radius2 ? m : 1;
+  for (std::size_t j = 0; j < asked; ++j) {
+    const Plane& pj = j == 0 ? pl : plane(idx[j]);
+    if (!pj.boundary) continue;
+    const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
     const double len = v.norm();
-    if (len > 0 && v.dot(pl.gap) >= -0.5 * len && (d2 > pl.radius2 || v.dot(pl.gap) >= 0.5 * len)) {
+    if (len > 0 && v.dot(pj.gap) >= -0.5 * len && (dd[j] > pj.radius2 || v.dot(pj.gap) >= 0.5 * len)) {
       s.unscanned = true;
       return s;
     }

@@ -21,9 +21,15 @@
 // Openings of the scan: a scan is often open (the face an object stood on, an occluded
 // patch, the thesis trihedron's open ring). A cloud point is on the scan's boundary
 // when its neighbours, seen in its tangent plane, leave an angular gap wider than
-// boundary_gap (the usual angle criterion). A query whose nearest point is a boundary
-// point and that lies on the open side of it (not behind it, toward its neighbours),
-// beyond its neighbourhood or clearly past its edge, faces no scan data at all:
+// boundary_gap (the usual angle criterion), or when their centroid lies more than
+// boundary_shift of the neighbourhood's radius away from it in that plane (the
+// centroid criterion, for noise as large as the spacing, which closes the gap).
+// A query whose nearest point is a boundary point and that lies on the open side of it
+// (not behind it, toward its neighbours), beyond its neighbourhood or clearly past its
+// edge, faces no scan data at all; so does
+// a query beyond its nearest point's neighbourhood for which the same holds of any of
+// its 8 nearest points (noise as large as the spacing puts the point nearest to a query
+// past an open edge a row inside it):
 // sample() says so (`unscanned`), and the part → scan measure counts such surface apart
 // instead of calling it an error — the part must close an opening the scan left, and
 // nothing measured says where. A surface facing an interior point (a filled hole, a
@@ -49,6 +55,7 @@ struct ScanSurfaceParams {
   std::size_t k = 16;           // neighbours of a local plane
   double max_variation = 0.02;  // planarity limit λ0 / (λ0+λ1+λ2)
   double boundary_gap = 1.5707963267948966;  // angular gap (rad) that marks a boundary point
+  double boundary_shift = 0.35;  // or: centroid of the neighbours this far off, in radii
 };
 
 struct ScanSample {

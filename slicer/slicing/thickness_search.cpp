@@ -201,13 +201,25 @@ Paths ThicknessSearch::fill_enclosed_holes(const Paths& region, double z_top, bo
   // lowest rings, under a dome, at a pole): the flat points around it shaped a ring
   // only because none lie inside. A real hole is open below or above (a torus's, a
   // cup's interior) or has the surface running through it (its points are in it).
-  Paths outers;
-  for (const Path& p : region)
-    if (!is_hole(p)) outers.push_back(p);
-  const Paths holes = region_difference(outers, region);
+  // Pieces that touch at their corners (a disc cut into three segments by a triangle
+  // whose corners lie on its rim), or one piece whose slit at such a corner stays open,
+  // enclose a gap that is no hole of the region itself: the holes are those of the region
+  // closed by δ (grown, then shrunk), and a filled gap takes the closing's material
+  // within δ of it too.
+  auto outer_loops = [](const Paths& rg) {
+    Paths o;
+    for (const Path& p : rg)
+      if (!is_hole(p)) o.push_back(p);
+    return o;
+  };
+  const double delta = 0.5 * p_.tol;
+  const Paths closed = offset_region(offset_region(region, delta), -delta);
+  const Paths holes = region_difference(outer_loops(closed), closed);
   if (holes.empty()) return region;
   const IndexRange r = cloud_.range(z_, z_top, top);
-  const double rim = 2.0 * p_.contour.cap_cell;  // points this near its rim are the ring's own
+  // Points this near its rim are the ring's own: two raster cells, or ε (the walls stand
+  // within ε of the ring's points, on either side of them).
+  const double rim = std::max(2.0 * p_.contour.cap_cell, p_.tol);
   Paths fill;
   for (const Path& h : holes) {
     if (is_hole(h)) continue;  // an island inside a hole: leave it as it is
@@ -219,7 +231,12 @@ Paths ThicknessSearch::fill_enclosed_holes(const Paths& region, double z_top, bo
     }
     if (empty && columns_.encloses(h, z_, z_top, rim)) fill.push_back(h);
   }
-  return fill.empty() ? region : region_union(region, fill);
+  if (fill.empty()) return region;
+  {  // the gap and the closing's material around it: (fill + δ) ∩ closed
+    const Paths grown = offset_region(fill, delta);
+    fill = region_union(fill, region_difference(grown, region_difference(grown, closed)));
+  }
+  return region_union(region, fill);
 }
 
 ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) const {
@@ -398,7 +415,8 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   built.pending_in = pending_;
   const double zmax = cloud_.z_max();
   const double remaining = zmax - z_;
-  const double t_cap = std::max(p_.min_layer, std::min(p_.max_layer, remaining));
+  const double t_max = std::max(p_.min_layer, std::min(p_.max_layer, t_limit_));
+  const double t_cap = std::max(p_.min_layer, std::min(t_max, remaining));
 
   const double t_rough = rough_thickness(t_cap);
   out.rough_thickness = t_rough;
@@ -469,8 +487,8 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   }
   if (lo.ok && hi < 0) {
     // Grow: two steps at a time.
-    auto next = [&](double t) { return std::min(p_.max_layer, std::max(t * p_.grow, t + p_.min_layer)); };
-    while (!lo.top && lo.t < p_.max_layer - 1e-12) {
+    auto next = [&](double t) { return std::min(t_max, std::max(t * p_.grow, t + p_.min_layer)); };
+    while (!lo.top && lo.t < t_max - 1e-12) {
       const double ta = next(lo.t), tb = next(ta);
       auto [a, b] = eval2(ta, tb);
       if (!a.ok) {
@@ -479,7 +497,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
       }
       if (a.t <= lo.t) break;  // the step grid allows nothing thicker
       lo = std::move(a);
-      if (lo.top || lo.t >= p_.max_layer - 1e-12) break;
+      if (lo.top || lo.t >= t_max - 1e-12) break;
       if (!b.ok) {
         hi = b.t;
         break;
@@ -540,17 +558,51 @@ std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>&
     if (!b.choice.within_tol && (!b.pending_in.empty() || p_.scan) && !layers.empty() &&
         !layers.back().choice.strict) {
       // The layer below left points, or a top region, that no thickness of this one could
-      // hold: re-size it without deferring anything, then this one again.
+      // hold: re-size it without deferring anything, then this one again. If this one
+      // still fails at its bottom cap (where it meets the top of the layer below), the
+      // layer below is sized thinner, ×0.7 each time, up to kThinner times; if none of
+      // those lets this one hold, the first re-size stands (sized again: the search is
+      // deterministic).
+      constexpr int kThinner = 2;
       pop_layer();  // this one
       Built prev = std::move(layers.back());
       layers.pop_back();
       pop_layer();
-      z_ = prev.choice.z_bottom;
-      pending_ = prev.pending_in;
-      last_thickness_ = 0.0;
-      layers.push_back(size_layer(true));
-      if (layers.back().choice.top) break;
-      b = size_layer(false);
+      Built again;
+      // Sizes the layer below (capped at `limit`) and this one; false when the layer
+      // below turned out to be the top (then `b` is not sized).
+      auto resize = [&](double limit) {
+        z_ = prev.choice.z_bottom;
+        pending_ = prev.pending_in;
+        last_thickness_ = 0.0;
+        t_limit_ = limit;
+        again = size_layer(true);
+        t_limit_ = std::numeric_limits<double>::infinity();
+        if (again.choice.top) return false;
+        b = size_layer(false);
+        return true;
+      };
+      auto undo = [&] {
+        pop_layer();  // b
+        pop_layer();  // again
+      };
+      bool top = !resize(std::numeric_limits<double>::infinity());
+      if (!top && !b.choice.within_tol && !b.choice.part.bottom_cap.holds(p_.tol)) {
+        bool held = false;
+        double t_again = again.choice.z_top - again.choice.z_bottom;
+        for (int i = 0; i < kThinner && t_again > p_.min_layer + 1e-9 && !held && !top; ++i) {
+          undo();
+          top = !resize(std::max(p_.min_layer, 0.7 * t_again));
+          held = !top && b.choice.within_tol;
+          t_again = again.choice.z_top - again.choice.z_bottom;
+        }
+        if (!held && !top) {
+          undo();
+          top = !resize(std::numeric_limits<double>::infinity());
+        }
+      }
+      layers.push_back(std::move(again));
+      if (top) break;
     }
     layers.push_back(std::move(b));
     if (progress) progress(layers.back().choice.z_top);

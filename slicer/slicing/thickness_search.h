@@ -13,7 +13,10 @@
 //     still to come); and, when params.scan is set, the candidate's own surface — walls
 //     over the full slab, the cap on its bottom plane against the layer below, its top
 //     cap if it is the top layer — against the scanned surface (part_surface_error.h).
-//     A wall that fails is moved toward the surface (ε/4, ε/2) and judged again.
+//     A candidate that fails by no more than ε/2 has its walls centred, vertex by vertex,
+//     against the scanned surface over the slab's height (wall_centring.h), and is
+//     judged again; if a wall still fails, the unmoved walls are moved as a whole toward
+//     the surface (ε/4, ε/2) and judged again.
 //     Starting from the rough thickness (or the last layer's, if thicker), grow while
 //     the layer holds (when even the minimum fails, thicker slabs are probed ×4 apart:
 //     thinner is not always easier for the part's own surface), then narrow the bracket between the thickest
@@ -133,6 +136,7 @@ class ThicknessSearch {
   double z_;                            // top of the stack so far
   std::vector<std::size_t> pending_;    // given to the layer being sized
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
+  double t_limit_ = std::numeric_limits<double>::infinity();  // a backtrack's cap on the next size_layer, mm
   LayeredSolid solid_;
   std::vector<Paths> regions_;
   ColumnExtent columns_;                // lowest and highest point per column (holes)          // the contours of solid_'s layers (caps need them)
