@@ -211,9 +211,10 @@ Paths add_cap_regions(const Paths& walls, const CapDemands& caps, const LayerCon
   cp.min_area_mm2 = p.min_loop_area;
   Paths region = walls;
   if (!caps.inside.empty())
-    region = region_union(region, clean_contours(raster_region(caps.inside, p.cap_cell, 1), cp));
+    region = region_union(region, clean_contours(raster_region(caps.inside, p.cap_cell, p.cap_close_cells), cp));
   if (!caps.outside.empty())
-    region = region_difference(region, clean_contours(raster_region(caps.outside, p.cap_cell, 1), cp));
+    region = region_difference(region,
+                               clean_contours(raster_region(caps.outside, p.cap_cell, p.cap_close_cells), cp));
   return region;
 }
 

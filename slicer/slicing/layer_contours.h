@@ -35,6 +35,7 @@ struct LayerContourParams {
   double spacing = 0.01;       // typical point spacing, mm (ANSAS auto parameters)
   double min_loop_area = 0.0;  // loops enclosing less are dropped, mm²
   double cap_cell = 0.05;      // raster cell for cap regions, mm
+  int cap_close_cells = 1;     // their closing radius, in cells (a sparse scan needs more)
   double data_cells_per_tol = 4.0;  // the curve step fits one point per cell of ε/this
   double collinear_fraction = 1.0;  // wavelet polygon: drop vertices this close (× ε) to a chord, if the fit holds
   ansas::AnsasParams ansas;    // ANSAS parameters (all derived from ε and spacing by default)

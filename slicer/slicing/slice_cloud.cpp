@@ -78,6 +78,11 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.contour.curve_tol = params.curve_factor * params.tol;
   tp.contour.sort_radius = params.sort_radius_factor * params.tol;
   tp.contour.cap_cell = 0.5 * params.tol;
+  // A cap's points close into one area when the closing disc holds a few of them: with
+  // random sampling at median nearest-neighbour distance s (density ln 2 / (π s²)), a
+  // disc of radius 2.7 s holds five on average. Cells of ε/2 and one cell of closing
+  // leave the area of a scan sampled about as sparsely as ε full of holes.
+  tp.contour.cap_close_cells = std::max(1, static_cast<int>(std::ceil(2.7 * res.spacing / tp.contour.cap_cell)));
   // Part → scan: every candidate's own surface is judged against the scanned surface.
   const ScanSurface scan(res.build_points);
   tp.scan = &scan;
