@@ -103,17 +103,49 @@ TEST(SliceCloud, ThesisSphereWithinToleranceInFewLayers) {
   EXPECT_TRUE(r.ansas_fallback_layers.empty());  // WAS never falls back
 }
 
+// Issue 9's acceptance on the thesis's own cloud (full density, ε 0.08, min 0.04): both
+// halves within ε on every layer, in at most 16 layers, by WAS and by ANSAS.
+TEST(SliceCloud, ThesisSphereHoldsBothWaysInAtMostSixteenLayersByBothMethods) {
+  const PointCloud c = synth("sphere", 0);
+  for (const ContourMethod m : {ContourMethod::was, ContourMethod::ansas}) {
+    SliceParams p = params(0.08);
+    p.method = m;
+    const SliceResult r = slice_cloud(c, p);
+    SCOPED_TRACE(m == ContourMethod::was ? "WAS" : "ANSAS");
+    expect_sound(r, 0.08, true, 0);
+    EXPECT_LE(r.stack.size(), 16u);
+  }
+}
+
+// The four spheres (ε 0.06) by ANSAS: both halves on every layer but at most one, in at
+// most 40 layers (the thesis: 88 by ANSAS). The float32 file bench/slice_cases.sh slices
+// holds on every layer; in double precision one layer misses by a hair — the figures
+// have no margin to spare yet. (WAS leaves two layers where a dome meets another at
+// their concave crease: FourSpheresWithinTolerance.)
+TEST(SliceCloud, FourSpheresByAnsasInAtMostFortyLayers) {
+  SliceParams p = params(0.06);
+  p.method = ContourMethod::ansas;
+  const SliceResult r = slice_cloud(synth("four-spheres", 0), p);
+  expect_sound(r, 0.06, true, 1);
+  EXPECT_LE(r.stack.size(), 40u);
+}
+
 TEST(SliceCloud, FourSpheresWithinTolerance) {
   const SliceResult r = slice_cloud(synth("four-spheres", 0), params(0.06));
-  expect_sound(r, 0.06, true, 10);
-  EXPECT_LE(r.stack.size(), 60u);  // thesis: 76 (WAS), 88 (ANSAS)
+  expect_sound(r, 0.06, true, 3);
+  EXPECT_LE(r.stack.size(), 40u);  // thesis: 76 (WAS), 88 (ANSAS)
 }
 
 TEST(SliceCloud, TrihedronKeepsItsCorners) {
   const SliceResult r = slice_cloud(synth("trihedron", 60000), params(0.05));
   // Part -> scan cannot hold here: the thesis's model is open between the sphere's top
   // circle and the trihedron's base, and any closed part caps that ring.
-  expect_sound(r, 0.05, false, 2);
+  expect_sound(r, 0.05, false, 3);
+  // The layers no thickness holds are those at the ring (cloud z 1, build z 3).
+  for (const std::size_t k : r.unheld_layers) {
+    EXPECT_GT(r.stack.layers[k].z_top, 2.8) << "layer " << k;
+    EXPECT_LT(r.stack.z_bottom(k), 3.2) << "layer " << k;
+  }
   EXPECT_LE(r.stack.size(), 60u);  // thesis: 71
   // In the trihedron-only part (cloud z 1.5..3.5, build z = cloud z + 2), the edges DA,
   // DB, DC cross each layer's mid-height at the triangle's corners: each must have a
@@ -122,7 +154,7 @@ TEST(SliceCloud, TrihedronKeepsItsCorners) {
   int checked = 0;
   for (std::size_t k = 0; k < r.stack.size(); ++k) {
     const double zm = 0.5 * (r.stack.z_bottom(k) + r.stack.layers[k].z_top) - 2.0;
-    if (zm < 1.5 || zm > 3.5 || r.stack.thickness(k) > 0.2) continue;
+    if (zm < 1.5 || zm > 3.5 || r.stack.thickness(k) > 0.3) continue;
     for (const Eigen::Vector3d& P : {A, B, C}) {
       const double s = (zm - D.z()) / (P.z() - D.z());
       const Eigen::Vector2d corner = (D + s * (P - D)).head<2>();
@@ -167,8 +199,8 @@ TEST(SliceCloud, DISABLED_ScanLikeCloudOpenAtTheBottomHoldsBothWays) {
   expect_sound(r, 0.15);
 }
 
-// Issue 9, open: a few layers of the four spheres miss part -> scan at the minimum
-// thickness (by up to about 2ε, where the domes meet the sphere and at their tops).
+// Issue 9, open: by WAS, two layers of the four spheres miss part -> scan at the minimum
+// thickness (by 0.012 mm, where two domes meet at a concave crease).
 TEST(SliceCloud, DISABLED_FourSpheresHoldBothWays) {
   const SliceResult r = slice_cloud(synth("four-spheres", 0), params(0.06));
   expect_sound(r, 0.06, true, 0);
