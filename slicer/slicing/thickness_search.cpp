@@ -456,8 +456,13 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   }
   if (!lo.ok) {
     // Even the start failed: try the minimum and, near the top, the top layer's own cap,
-    // which may hold what no thinner layer can.
-    const bool try_top = remaining <= p_.max_layer;
+    // which may hold what no thinner layer can. Near: within the reach of the probes
+    // below — 4 rough thicknesses or 4ε, whichever is more. (A slab thicker than that
+    // fails the band test several times over: its walls cannot hold. Judging the whole
+    // rest of a large part as one layer, on every layer that fails, was most of the
+    // search's time on the cow.)
+    const double reach = std::min(t_cap, std::max(4.0 * t_rough, 4.0 * p_.tol));
+    const bool try_top = remaining <= std::min(p_.max_layer, reach);
     auto [thin, whole] = eval2(p_.min_layer, try_top ? remaining : p_.min_layer);
     if (thin.ok || !try_top || !whole.ok || !whole.top) {
       lo = std::move(thin);
@@ -467,11 +472,11 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
     }
     // Neither: thinner is not always easier once the part's own surface is judged (a
     // face horizontal within noise is split by a thin slab's mid-plane; a thicker slab
-    // puts it clearly on one side). Probe thicker slabs, ×4 apart, up to the largest
-    // allowed; the first that holds is grown and bracketed from as usual.
+    // puts it clearly on one side). Probe thicker slabs, ×4 apart, up to the reach; the
+    // first that holds is grown and bracketed from as usual.
     if (!lo.ok) {
-      for (double t = 4.0 * p_.min_layer; t < t_cap; t *= 16.0) {
-        auto [a, b] = eval2(t, std::min(t_cap, 4.0 * t));
+      for (double t = 4.0 * p_.min_layer; t < reach; t *= 16.0) {
+        auto [a, b] = eval2(t, std::min(reach, 4.0 * t));
         if (a.ok) {
           hi = b.ok ? -1 : b.t;
           lo = std::move(b.ok ? b : a);
