@@ -7,6 +7,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "slicer/cloud/cloud_kdtree.h"
+#include "slicer/cloud/outliers.h"
 #include "slicer/cloud/point_spacing.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/slicing/slope_shift.h"
@@ -34,22 +36,43 @@ void check_params(const SliceParams& p) {
 SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
                         const SliceProgress& progress) {
   check_params(params);
+  check_outlier_params(params.outliers);
   SliceResult res;
+  // One k-d tree over the cloud as read: the point spacing and the outlier detection
+  // both query it. The part is made of the kept points only; the platform is at the
+  // lowest of them (a stray below the part does not lift it).
   auto t0 = std::chrono::steady_clock::now();
-  res.frame = build_frame(cloud.points, params.build_dir);
-  res.build_points = res.frame.apply(cloud.points);
+  const CloudPoints* kept = &cloud.points;
+  CloudPoints kept_storage;
+  if (cloud.points.rows() >= 2) {
+    const CloudKdTree tree(cloud.points);
+    res.spacing = point_spacing(cloud.points, tree, nullptr);
+    res.times.tree_s = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    res.outliers = detect_outliers(cloud.points, tree, res.spacing, params.outliers);
+    if (!res.outliers.empty()) {
+      kept_storage = kept_points(cloud.points, res.outliers);
+      kept = &kept_storage;
+      const std::vector<std::uint8_t> drop = outlier_mask(res.outliers, static_cast<std::size_t>(cloud.points.rows()));
+      res.spacing = point_spacing(cloud.points, tree, &drop);  // of the kept points
+    }
+  }
+  res.times.outliers_s = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  res.frame = build_frame(*kept, params.build_dir);
+  res.build_points = res.frame.apply(*kept);
+  res.outlier_points = res.frame.apply(outlier_points(cloud.points, res.outliers));
   res.times.frame_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  // Three independent reads of the cloud, run side by side (each deterministic): the
-  // z order, the near-horizontal surfaces at the scale of ε, and the point spacing (a
-  // k-d tree over the whole cloud, single-threaded, so worth overlapping).
+  // Two independent reads of the kept points, run side by side (each deterministic):
+  // the z order and the near-horizontal surfaces at the scale of ε.
   std::optional<ZSortedCloud> sorted_storage;
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> variation;
   tbb::parallel_invoke([&] { sorted_storage.emplace(res.build_points); },
-                       [&] { normals = surface_normals(res.build_points, params.tol, &variation); },
-                       [&] { res.spacing = point_spacing(res.build_points); });
+                       [&] { normals = surface_normals(res.build_points, params.tol, &variation); });
   const ZSortedCloud& sorted = *sorted_storage;
   std::vector<std::uint8_t> flat(sorted.size());
   std::vector<Eigen::Vector3f> sorted_normals(sorted.size());

@@ -4,7 +4,9 @@
 //   SliceResult r = slice_cloud(cloud, params, progress);
 //
 // Pipeline (free functions, each in its own file):
-//   build_frame (rotate the build direction to +z, platform at the lowest point)
+//   detect_outliers (on the cloud as read; one k-d tree, which also gives the point
+//   spacing; the outliers are left out of everything below, and returned)
+//   → build_frame (rotate the build direction to +z, platform at the lowest point)
 //   → ZSortedCloud → ThicknessSearch layer by layer (rough slicing by band widths,
 //   medial points, contours by the chosen method, fine slicing by the true 3D error)
 //   → LayerStack → measure_shape_error (the same measure `cloudrp check` uses).
@@ -18,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "slicer/cloud/outliers.h"
 #include "slicer/cloud/point_cloud.h"
 #include "slicer/error/shape_error.h"
 #include "slicer/layers/layer_stack.h"
@@ -39,19 +42,24 @@ struct SliceParams {
   double precision = 0.04;              // relative precision of the fine thickness search
   double flat_nz = 0.9;                 // |n_z| above which a surface counts as horizontal (~26°)
   bool measure = true;                  // measure the finished stack (measure_shape_error)
+  OutlierParams outliers;               // stray points left out before slicing (enabled: --outliers auto)
 };
 
 // Progress: fraction of the height done (0..1) and a short label ("layer 12").
 using SliceProgress = std::function<void(double fraction, const std::string& label)>;
 
 struct SliceStageTimes {
+  double tree_s = 0;      // the k-d tree over the cloud and the point spacing
+  double outliers_s = 0;  // the outlier detection on that tree (and the kept points' spacing)
   double frame_s = 0, sort_s = 0, layers_s = 0, measure_s = 0;
 };
 
 struct SliceResult {
   LayerStack stack;            // build coordinates
-  BuildFrame frame;            // cloud -> build coordinates
-  CloudPoints build_points;    // the cloud in build coordinates
+  BuildFrame frame;            // cloud -> build coordinates (the platform at the lowest kept point)
+  CloudPoints build_points;    // the kept points (the cloud without its outliers), build coordinates
+  OutlierResult outliers;      // rows of the input cloud left out, and why
+  CloudPoints outlier_points;  // those rows in build coordinates (#outliers by 3, mm)
   ShapeError error;            // measured on the final stack, all points (if params.measure)
   SliceStageTimes times;
   std::vector<double> rough_thickness;     // per layer, mm

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "slicer/cloud/point_spacing.h"
+#include "slicer/error/layered_solid.h"
+#include "slicer/slicing/slice_cloud.h"
 #include "slicer/synth/synth_shape.h"
 #include "tests/support/brute_force_geometry.h"
 #include "tests/support/stray_points.h"
@@ -204,6 +206,38 @@ TEST(DetectOutliers, SphereStraysAreEveryOneReported) {
           << "stray " << t;
     EXPECT_EQ(o.clusters, 1u);
   }
+}
+
+// Issue 14: the part ignores the strays — the same layers, and the same loops in each,
+// as the clean sphere (the stray-free rows are the clean cloud, so the part is that of
+// the clean sphere). What --outliers off does to it is bench/outliers.sh's.
+TEST(DetectOutliers, SphereWithStraysSlicesAsTheCleanSphere) {
+  PointCloud clean, strays;
+  clean.points = synth("sphere", 20000);
+  strays.points = test::add_sphere_strays(clean.points);
+  SliceParams sp;
+  sp.tol = 0.08;
+  sp.min_layer = 0.04;
+  sp.measure = false;
+  const SliceResult a = slice_cloud(clean, sp);
+  const SliceResult b = slice_cloud(strays, sp);
+  EXPECT_TRUE(a.outliers.empty());
+  EXPECT_EQ(b.outliers.size(), 44u);
+  ASSERT_EQ(a.stack.size(), b.stack.size());
+  for (std::size_t k = 0; k < a.stack.size(); ++k) {
+    const Layer &la = a.stack.layers[k], &lb = b.stack.layers[k];
+    EXPECT_DOUBLE_EQ(la.z_top, lb.z_top) << "layer " << k;
+    ASSERT_EQ(la.contours.size(), lb.contours.size()) << "layer " << k;
+    for (std::size_t c = 0; c < la.contours.size(); ++c)
+      EXPECT_EQ(la.contours[c].points.size(), lb.contours[c].points.size()) << "layer " << k << " loop " << c;
+  }
+  EXPECT_EQ(b.build_points.rows(), clean.points.rows());
+  EXPECT_EQ(b.outlier_points.rows(), 44);
+  // The comparison means something: every stray lies beyond ε of that part, so kept
+  // it would have had to become material (each a speck, the layers around it thinner).
+  const LayeredSolid solid(a.stack);
+  for (Eigen::Index i = 0; i < b.outlier_points.rows(); ++i)
+    EXPECT_GT(solid.distance(b.outlier_points.row(i).transpose()), sp.tol) << "stray " << i;
 }
 
 // Issue 14: the defaults never touch a clean cloud — every synthetic case, at two
