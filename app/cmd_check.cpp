@@ -8,8 +8,12 @@
 // the part's surface, err_3d) and part → scan (every point of the part's surface — walls
 // over each slab's full height, the caps between layers, platform and top — within ε of
 // the scanned surface, part_err; slicer/error/part_surface_error.h).
-// Exit: 0 both halves within ε and every contour valid; 3 measured, but not so; 1 bad
-// input; 2 usage. The `stray` column is how far each layer's contours run from the
+// Stray points (slicer/cloud/outliers.h; --outliers auto, the default, as `slice` does)
+// are left out of the measure and listed apart, with their distance to the part: every
+// figure above is for the kept points only, and the scanned surface is theirs. The build
+// frame is that of the kept points (platform at the lowest of them), as in `slice`.
+// Exit: 0 both halves within ε (for the kept points) and every contour valid; 3
+// measured, but not so; 1 bad input; 2 usage. The `stray` column is how far each layer's contours run from the
 // slab's points (within ε/2 above and below): about ε or less for contours that follow
 // the cloud; more where a contour closes a gap in the scan.
 #include <fmt/format.h>
@@ -21,6 +25,7 @@
 
 #include "app/build_direction.h"
 #include "app/command_registry.h"
+#include "app/outlier_options.h"
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
 #include "slicer/error/contour_stray.h"
@@ -30,6 +35,7 @@
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/layers/read_cli.h"
 #include "slicer/report/layer_table.h"
+#include "slicer/report/outlier_table.h"
 #include "slicer/slicing/build_frame.h"
 
 namespace cloudrp::app {
@@ -39,14 +45,21 @@ struct CheckOptions {
   std::string model, cloud, build_dir = "0,0,1";
   double tol = 0;
   bool json = false;
+  OutlierOptions outliers;
 };
+
+constexpr std::size_t kOutliersPrinted = 20;  // text mode: the first this many, one line each
 
 int run_check(const CheckOptions& o) {
   const LayerStack stack = read_cli(o.model);
   const PointCloud cloud = read_cloud(o.cloud);
   validate_for_slicing(cloud);
-  const BuildFrame frame = build_frame(cloud.points, parse_build_direction(o.build_dir));
-  const CloudPoints pts = frame.apply(cloud.points);
+  const OutlierParams op = o.outliers.params();
+  const OutlierResult outliers = detect_outliers(cloud.points, op);
+  const CloudPoints kept = kept_points(cloud.points, outliers);
+  const BuildFrame frame = build_frame(kept, parse_build_direction(o.build_dir));
+  const CloudPoints pts = frame.apply(kept);
+  const CloudPoints outlier_pts = frame.apply(outlier_points(cloud.points, outliers));
   const ShapeError err = measure_shape_error(stack, pts, o.tol);
   StrayParams sp;
   sp.reach_mm = 0.5 * o.tol;
@@ -54,6 +67,7 @@ int run_check(const CheckOptions& o) {
   const std::vector<double> stray = contour_stray(stack, pts, sp);
   const ScanSurface scan(pts);
   const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
+  const std::vector<double> outlier_dist = outlier_distances(stack, outlier_pts);
 
   nlohmann::json invalid = nlohmann::json::array();
   for (std::size_t k = 0; k < stack.size(); ++k) {
@@ -70,6 +84,9 @@ int run_check(const CheckOptions& o) {
     j["layers"] = layer_table_json(stack, err, &stray, &part);
     j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray, &part);
     j["invalid_contours"] = invalid;
+    j["points_in_file"] = cloud.size();
+    j["points_measured"] = pts.rows();
+    j["outliers"] = outliers_json(outliers, op, cloud.points, &outlier_dist);
     j["ok"] = ok;
     std::puts(j.dump(1).c_str());
   } else {
@@ -100,6 +117,22 @@ int run_check(const CheckOptions& o) {
                part.total.area_over, o.tol, part.layers_over, part.total.area_unscanned);
     for (const auto& p : invalid)
       fmt::print("  layer {}: {}\n", p["layer"].get<std::size_t>(), p["problem"].get<std::string>());
+    if (outliers.empty()) {
+      fmt::print("measured: all {} points of {} (--outliers {})\n", cloud.size(), o.cloud, o.outliers.mode);
+    } else {
+      fmt::print("measured: {} of {} points; the figures above and the tolerance are for them only. "
+                 "{}, not measured against {} mm; their distance to the part:\n",
+                 pts.rows(), cloud.size(), outliers_line(outliers), o.tol);
+      for (std::size_t t = 0; t < outliers.size() && t < kOutliersPrinted; ++t) {
+        const auto i = static_cast<Eigen::Index>(outliers.index[t]);
+        fmt::print("  point {} ({:.4f} {:.4f} {:.4f}): {}, {:.4f} mm from the part\n", outliers.index[t],
+                   cloud.points(i, 0), cloud.points(i, 1), cloud.points(i, 2),
+                   outlier_rule_name(outliers.rule[t]), outlier_dist[t]);
+      }
+      if (outliers.size() > kOutliersPrinted)
+        fmt::print("  ... and {} more (--json lists the first {})\n", outliers.size() - kOutliersPrinted,
+                   kOutliersListed);
+    }
   }
   return ok ? 0 : 3;
 }
@@ -115,5 +148,6 @@ CLOUDRP_COMMAND(check, 40, "Measure a layer file against a cloud: per-layer 3D a
                   sub.add_option("--tol", o->tol, "shape tolerance epsilon, mm")->required()->check(CLI::PositiveNumber);
                   sub.add_option("--build-dir", o->build_dir, "build direction X,Y,Z the model was sliced along (default 0,0,1)");
                   sub.add_flag("--json", o->json, "print one JSON object");
+                  cloudrp::app::add_outlier_options(sub, o->outliers);
                   return [o] { return cloudrp::app::run_check(*o); };
                 });

@@ -1,5 +1,7 @@
 // cloudrp info FILE [--json] — what is in a cloud file: point count, bounding box (mm),
-// typical point spacing, the format it was read as and how long loading took.
+// typical point spacing, the format it was read as, how long loading took, and how many
+// points `slice --outliers auto` would leave out as strays (slicer/cloud/outliers.h; the
+// same thresholds options as slice and check).
 // Exits 1 with one line on stderr for a file that cannot be read, and for a readable
 // cloud that cannot be sliced (validate_for_slicing: one point, no height along z).
 #include <chrono>
@@ -10,9 +12,13 @@
 #include <string>
 
 #include "app/command_registry.h"
+#include "app/outlier_options.h"
+#include "slicer/cloud/cloud_kdtree.h"
+#include "slicer/cloud/outliers.h"
 #include "slicer/cloud/point_spacing.h"
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
+#include "slicer/report/outlier_table.h"
 
 namespace cloudrp::app {
 namespace {
@@ -20,6 +26,7 @@ namespace {
 struct InfoOptions {
   std::string file;
   bool json = false;
+  OutlierOptions outliers;
 };
 
 int run_info(const InfoOptions& o) {
@@ -29,7 +36,10 @@ int run_info(const InfoOptions& o) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   validate_for_slicing(cloud);
   const BoundingBox box = bounding_box(cloud.points);
-  const double spacing = point_spacing(cloud.points);
+  const CloudKdTree tree(cloud.points);
+  const double spacing = point_spacing(cloud.points, tree, nullptr);
+  OutlierParams op = o.outliers.params();
+  const OutlierResult out = detect_outliers(cloud.points, tree, spacing, op);
   if (o.json) {
     nlohmann::json j;
     j["file"] = o.file;
@@ -38,6 +48,8 @@ int run_info(const InfoOptions& o) {
     j["bbox"] = {{box.min.x(), box.min.y(), box.min.z()}, {box.max.x(), box.max.y(), box.max.z()}};
     j["spacing_mm"] = spacing;
     j["load_ms"] = load_ms;
+    j["outliers"] = {{"count", out.size()}, {"isolated", out.isolated_count},
+                     {"small_cluster", out.cluster_count}, {"clusters", out.clusters}};
     std::puts(j.dump().c_str());
     return 0;
   }
@@ -50,6 +62,11 @@ int run_info(const InfoOptions& o) {
   fmt::print("size:     {:.4f} x {:.4f} x {:.4f} mm\n", size.x(), size.y(), size.z());
   fmt::print("spacing:  {:.4g} mm (median nearest-neighbour distance)\n", spacing);
   fmt::print("load:     {:.1f} ms\n", load_ms);
+  if (out.empty())
+    fmt::print("outliers: none (--outliers auto leaves out no point)\n");
+  else
+    fmt::print("outliers: {} point{} ({}): --outliers auto leaves them out\n", out.size(),
+               out.size() == 1 ? "" : "s", outliers_breakdown(out));
   return 0;
 }
 
@@ -62,5 +79,6 @@ CLOUDRP_COMMAND(info, 10, "Print point count, bounding box and spacing of a clou
                   sub.add_option("file", o->file, "cloud file: PLY, XYZ/TXT, CSV or PCD")
                       ->required();
                   sub.add_flag("--json", o->json, "print one JSON object");
+                  cloudrp::app::add_outlier_options(sub, o->outliers, false);
                   return [o] { return cloudrp::app::run_info(*o); };
                 });

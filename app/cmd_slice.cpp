@@ -5,8 +5,13 @@
 // The figures reported are measured on the stack exactly as written: the stack is
 // passed through the CLI writer and reader (float32 in file units) before measuring,
 // so `cloudrp check` on the written file prints the same numbers.
-// Exit: 0 every point within ε; 3 written, but some points beyond ε (the report says
-// where); 1 bad input; 2 usage.
+// Stray points (slicer/cloud/outliers.h) are left out before slicing unless
+// --outliers off: the part is made for the kept points, every figure is measured on
+// them, one line says how many were left out, the report's `outliers` object lists them
+// (with their distance to the part), and the layer drawings and the error chart mark
+// them in their own colour.
+// Exit: 0 every kept point within ε; 3 written, but some points beyond ε (the report
+// says where); 1 bad input; 2 usage.
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -23,6 +28,7 @@
 
 #include "app/build_direction.h"
 #include "app/command_registry.h"
+#include "app/outlier_options.h"
 #include "app/progress_bar.h"
 #include "config/machine_profile.h"
 #include "slicer/cloud/read_cloud.h"
@@ -38,6 +44,7 @@
 #include "slicer/layers/write_svg.h"
 #include "slicer/report/layer_plots.h"
 #include "slicer/report/layer_table.h"
+#include "slicer/report/outlier_table.h"
 #include "slicer/slicing/slice_cloud.h"
 
 namespace cloudrp::app {
@@ -49,6 +56,7 @@ struct SliceOptions {
   std::optional<double> min_layer, max_layer;
   bool binary = false;
   int threads = 0;
+  OutlierOptions outliers;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -83,6 +91,7 @@ int run_slice(const SliceOptions& o) {
   if (!method) throw std::invalid_argument("--method must be 'was' or 'ansas', not '" + o.method + "'");
   p.method = *method;
   p.build_dir = parse_build_direction(o.build_dir);
+  p.outliers = o.outliers.params();
   // Thickness limits: the flags, narrowed by the machine profile when one is given.
   p.min_layer = o.min_layer.value_or(std::clamp(o.tol / 4.0, 0.01, 0.2));
   if (o.max_layer) p.max_layer = *o.max_layer;
@@ -125,6 +134,7 @@ int run_slice(const SliceOptions& o) {
   const std::vector<double> stray = contour_stray(stack, r.build_points, sp);
   const ScanSurface scan(r.build_points);
   const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
+  const std::vector<double> outlier_dist = outlier_distances(stack, r.outlier_points);
   const double measure_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -132,7 +142,10 @@ int run_slice(const SliceOptions& o) {
   if (!o.stl.empty()) write_stl(stack, o.stl);
   if (!o.plots.empty()) {
     std::filesystem::create_directories(o.plots);
-    write_text(std::filesystem::path(o.plots) / "error.svg", error_per_layer_svg(stack, o.tol));
+    std::vector<Eigen::Vector2d> marks;  // (z, distance to the part) of every stray
+    for (Eigen::Index i = 0; i < r.outlier_points.rows(); ++i)
+      marks.emplace_back(r.outlier_points(i, 2), outlier_dist[static_cast<std::size_t>(i)]);
+    write_text(std::filesystem::path(o.plots) / "error.svg", error_per_layer_svg(stack, o.tol, &marks));
     write_text(std::filesystem::path(o.plots) / "thickness.svg", thickness_per_layer_svg(stack));
   }
   if (!o.svg.empty()) {
@@ -141,6 +154,17 @@ int run_slice(const SliceOptions& o) {
     for (Eigen::Index i = 0; i < r.build_points.rows(); ++i) {
       const std::size_t k = layer_at(stack, r.build_points(i, 2));
       if (k < stack.size()) so.points[k].emplace_back(r.build_points(i, 0), r.build_points(i, 1));
+    }
+    // Strays on the layer of their height (below the platform: the first; above the
+    // top: the last).
+    if (!r.outliers.empty() && !stack.empty()) {
+      so.outliers.resize(stack.size());
+      for (Eigen::Index i = 0; i < r.outlier_points.rows(); ++i) {
+        const double z = r.outlier_points(i, 2);
+        std::size_t k = layer_at(stack, z);
+        if (k >= stack.size()) k = z < 0 ? 0 : stack.size() - 1;
+        so.outliers[k].emplace_back(r.outlier_points(i, 0), r.outlier_points(i, 1));
+      }
     }
     write_layer_svgs(stack, o.svg, so);
   }
@@ -154,6 +178,7 @@ int run_slice(const SliceOptions& o) {
     j["cloud"] = {{"file", o.cloud},
                   {"format", cloud.format},
                   {"points", cloud.size()},
+                  {"points_kept", r.build_points.rows()},
                   {"bbox", {{box.min.x(), box.min.y(), box.min.z()}, {box.max.x(), box.max.y(), box.max.z()}}}};
     j["params"] = {{"tol", p.tol},
                    {"method", o.method},
@@ -173,9 +198,12 @@ int run_slice(const SliceOptions& o) {
     }
     j["layers"] = std::move(layers);
     j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray, &part);
+    j["outliers"] = outliers_json(r.outliers, p.outliers, cloud.points, &outlier_dist);
     j["unheld_layers"] = r.unheld_layers;
     j["ansas_fallback_layers"] = r.ansas_fallback_layers;
-    j["times_s"] = {{"load", load_s},          {"frame", r.times.frame_s},
+    j["times_s"] = {{"load", load_s},          {"tree_and_spacing", r.times.tree_s},
+                    {"outliers", r.times.outliers_s},
+                    {"frame", r.times.frame_s},
                     {"sort_and_slope", r.times.sort_s}, {"layers", r.times.layers_s},
                     {"measure", measure_s},    {"write", write_s},
                     {"total", total_s}};
@@ -188,6 +216,9 @@ int run_slice(const SliceOptions& o) {
   fmt::print("{}: {} layers, {} vertices, height {:.4f} mm; scan -> part {:.4f} mm, part -> scan "
              "{:.4f} mm (tol {} mm); {:.2f} s\n",
              o.out, stack.size(), vertices, stack.height(), err.max_3d, part.total.worst, o.tol, total_s);
+  if (!r.outliers.empty())
+    fmt::print("{}, see the report{}\n", outliers_line(r.outliers),
+               o.report.empty() ? " (--report FILE lists them)" : " " + o.report);
   int rc = 0;
   if (err.over_tol > 0) {
     fmt::print(stderr,
@@ -231,5 +262,6 @@ CLOUDRP_COMMAND(slice, 30, "Slice a point cloud into variable-thickness layers w
                   sub.add_option("--plots", o->plots, "write error.svg and thickness.svg (per layer against z) into DIR");
                   sub.add_option("--stl", o->stl, "write the extruded stack as STL");
                   sub.add_option("--threads", o->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+                  cloudrp::app::add_outlier_options(sub, o->outliers);
                   return [o] { return cloudrp::app::run_slice(*o); };
                 });

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <string>
 
 #include "app/command_registry.h"
 
@@ -25,6 +26,10 @@ int main(int argc, char** argv) {
   CLI::App app{"cloudrp — slice point clouds directly into variable-thickness layers and "
                "build them on an RP machine"};
   app.require_subcommand(1);
+  // A usage error is one line on stderr (then exit 2), like every other error here.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("cloudrp: ") + e.what() + " (--help lists the options)\n";
+  });
   app.set_version_flag("--version", "cloudrp 0.1.0");
 
   auto entries = command_registry();

@@ -45,19 +45,20 @@ Frame frame_of(const LayerStack& s, const SvgOptions& o) {
   const StackBounds b = stack_bounds(s);
   double x0 = b.x_min, y0 = b.y_min, x1 = b.x_max, y1 = b.y_max;
   bool any = b.has_xy;
-  for (const auto& layer : o.points)
-    for (const Eigen::Vector2d& p : layer) {
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
-      if (!any) {
-        x0 = x1 = p.x();
-        y0 = y1 = p.y();
-        any = true;
+  for (const auto* lists : {&o.points, &o.outliers})
+    for (const auto& layer : *lists)
+      for (const Eigen::Vector2d& p : layer) {
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
+        if (!any) {
+          x0 = x1 = p.x();
+          y0 = y1 = p.y();
+          any = true;
+        }
+        x0 = std::min(x0, p.x());
+        x1 = std::max(x1, p.x());
+        y0 = std::min(y0, p.y());
+        y1 = std::max(y1, p.y());
       }
-      x0 = std::min(x0, p.x());
-      x1 = std::max(x1, p.x());
-      y0 = std::min(y0, p.y());
-      y1 = std::max(y1, p.y());
-    }
   if (!any) x0 = y0 = 0, x1 = y1 = 1;
   if (x1 - x0 <= 0) x1 = x0 + 1;
   if (y1 - y0 <= 0) y1 = y0 + 1;
@@ -114,6 +115,19 @@ std::string layer_body(const LayerStack& s, std::size_t i, const SvgOptions& o, 
           "\" stroke-linecap=\"round\" stroke-width=\"",
           num(o.dot_mm > 0 ? o.dot_mm : 0.003 * f.diag()), "\" d=\"", d, "\"/>\n");
   }
+  if (!o.outliers.empty() && !o.outliers[i].empty()) {
+    const double r = 2.0 * (o.dot_mm > 0 ? o.dot_mm : 0.003 * f.diag());
+    std::string d;
+    for (const Eigen::Vector2d& p : o.outliers[i]) {
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
+      // a ring: two half arcs of radius r around the point
+      put(d, "M", num(p.x() - r), " ", num(-p.y()), "a", num(r), " ", num(r), " 0 1 0 ", num(2 * r),
+          " 0a", num(r), " ", num(r), " 0 1 0 ", num(-2 * r), " 0");
+    }
+    if (!d.empty())
+      put(out, "<path class=\"outliers\" fill=\"none\" stroke=\"", o.outlier_color,
+          "\" stroke-width=\"", num(0.5 * r), "\" d=\"", d, "\"/>\n");
+  }
   return out;
 }
 
@@ -134,6 +148,9 @@ std::string caption(const LayerStack& s, std::size_t i) {
 void check(const LayerStack& s, const SvgOptions& o) {
   if (!o.points.empty() && o.points.size() != s.size())
     throw std::invalid_argument("SvgOptions::points has " + std::to_string(o.points.size()) +
+                                " lists for " + std::to_string(s.size()) + " layers");
+  if (!o.outliers.empty() && o.outliers.size() != s.size())
+    throw std::invalid_argument("SvgOptions::outliers has " + std::to_string(o.outliers.size()) +
                                 " lists for " + std::to_string(s.size()) + " layers");
 }
 

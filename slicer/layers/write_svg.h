@@ -8,11 +8,13 @@
 // holes whatever their nesting), then the outlines stroked by kind — outer loops
 // (counter-clockwise) in outer_stroke, holes (clockwise) in hole_stroke; open polylines and
 // hatches as thin grey lines. Optionally the layer's projected cloud points as dots
-// (SvgOptions::points, one list per layer), decimated evenly to at most max_dots.
+// (SvgOptions::points, one list per layer), decimated evenly to at most max_dots, and the
+// points left out as outliers (SvgOptions::outliers, one list per layer, never
+// decimated) as larger rings in outlier_color, so a stray shows where it was.
 // The contact sheet: a grid of all layers, or max_sheet_layers of them evenly spaced
 // (first and last included), each labelled "#index  z Z  t THICKNESS" (mm).
 //
-// Throws std::invalid_argument when points is not empty and not one list per layer, or a
+// Throws std::invalid_argument when points or outliers is not empty and not one list per layer, or a
 // layer index is out of range; FormatError (naming the file) when writing fails.
 // Files go through AtomicFile. Cost: O(vertices + dots).
 #pragma once
@@ -37,6 +39,8 @@ struct SvgOptions {
   std::size_t max_dots = 20000;           // per layer; more are decimated evenly
   double dot_mm = 0.0;                    // dot diameter; 0: 0.3% of the box diagonal
   std::string dot_color = "#202020";
+  std::vector<std::vector<Eigen::Vector2d>> outliers;  // per layer, mm; empty: none drawn
+  std::string outlier_color = "#d6249f";  // rings around left-out points
   std::size_t max_sheet_layers = 64;      // contact sheet: at most this many layers
 };
 

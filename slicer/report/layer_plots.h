@@ -3,9 +3,15 @@
 //     [z_bottom, z_top], with the tolerance epsilon as a dashed reference line;
 //   thickness per layer against z: each layer's thickness as a step over its slab.
 // Layers whose error is unknown (NaN) leave a gap. Units: mm on both axes.
+// With `outliers` (the points left out as strays: x = z, y = their 3D distance to the
+// part, mm), the error chart also marks each as a dot in its own colour; the y axis
+// stays at the layers' scale (up to max(2ε, 1.2 × the largest layer error)) and a stray
+// farther than that sits on the top edge.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "slicer/layers/layer_stack.h"
 #include "slicer/report/svg_plot.h"
@@ -30,7 +36,10 @@ PlotSeries slab_steps(const LayerStack& s, std::string name, F value) {
   return p;
 }
 
-std::string error_per_layer_svg(const LayerStack& stack, double epsilon_mm);
+inline constexpr const char* kOutlierColor = "#d6249f";  // strays, in every drawing
+
+std::string error_per_layer_svg(const LayerStack& stack, double epsilon_mm,
+                                const std::vector<Eigen::Vector2d>* outliers = nullptr);
 std::string thickness_per_layer_svg(const LayerStack& stack);
 
 }  // namespace cloudrp
