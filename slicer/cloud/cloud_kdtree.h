@@ -45,6 +45,11 @@ class CloudKdTree {
 
   std::size_t size() const { return adaptor_->kdtree_get_point_count(); }
 
+  // Every row index once, in the tree's leaf order: neighbours in this list are near
+  // each other in space. A pass that queries every point goes much faster in this order
+  // than in file order (the tree nodes and points it touches stay in cache).
+  const std::vector<std::size_t>& leaf_order() const { return tree_->vAcc; }
+
   // The k nearest points to q (a query point may be in the cloud: it is then its own
   // first neighbour at distance 0). Fills index[0..n) and dist2[0..n), returns n <= k.
   std::size_t knn(const double q[3], std::size_t k, std::size_t* index, double* dist2) const {

@@ -80,12 +80,16 @@ OutlierResult detect_outliers(const CloudPoints& points, const CloudKdTree& tree
   const std::size_t k = params.k;
 
   // 1. The k nearest other points of every point, and the mean distance to them.
+  // (Visited in the tree's leaf order, for memory locality; each point's answer goes to
+  // its own slot, so the order changes nothing else.)
   std::vector<std::uint32_t> nbr(n * k);
   std::vector<double> mean(n);
+  const std::vector<std::size_t>& order = tree.leaf_order();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
     std::vector<std::size_t> idx(k + 1);
     std::vector<double> d2(k + 1);
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const std::size_t i = order[t];
       const double q[3] = {points(static_cast<Eigen::Index>(i), 0), points(static_cast<Eigen::Index>(i), 1),
                            points(static_cast<Eigen::Index>(i), 2)};
       const std::size_t found = tree.knn(q, k + 1, idx.data(), d2.data());

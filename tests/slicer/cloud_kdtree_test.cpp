@@ -57,6 +57,23 @@ TEST(CloudKdTree, AMovedTreeStillAnswers) {
   EXPECT_EQ(d2, 0.0);
 }
 
+// leaf_order: every row once, and spatially coherent — consecutive entries are far
+// nearer each other than rows taken in file order (here random).
+TEST(CloudKdTree, LeafOrderIsAPermutationThatStaysLocal) {
+  const CloudPoints p = random_cloud(5000);
+  const CloudKdTree tree(p);
+  std::vector<std::size_t> order = tree.leaf_order();
+  ASSERT_EQ(order.size(), 5000u);
+  double step_leaf = 0, step_file = 0;
+  for (std::size_t t = 1; t < order.size(); ++t) {
+    step_leaf += (p.row(static_cast<Eigen::Index>(order[t])) - p.row(static_cast<Eigen::Index>(order[t - 1]))).norm();
+    step_file += (p.row(static_cast<Eigen::Index>(t)) - p.row(static_cast<Eigen::Index>(t - 1))).norm();
+  }
+  EXPECT_LT(step_leaf, 0.25 * step_file);
+  std::sort(order.begin(), order.end());
+  for (std::size_t t = 0; t < order.size(); ++t) ASSERT_EQ(order[t], t);
+}
+
 TEST(CloudKdTree, EmptyCloud) {
   const CloudPoints p(0, 3);
   const CloudKdTree tree(p);
