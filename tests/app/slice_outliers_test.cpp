@@ -18,6 +18,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include "slicer/cloud/write_cloud.h"
 #include "slicer/synth/synth_shape.h"
@@ -48,13 +49,14 @@ std::size_t count_of(const std::string& s, const std::string& what) {
   return n;
 }
 
-// One directory for the suite: the two clouds, each sliced once (the slices are what
-// most tests read).
+// One directory per process: the two clouds, each sliced once (the slices are what most
+// tests read).
 class SliceOutliers : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ::setenv("SOURCE_DATE_EPOCH", "1765000000", 1);  // the CLI header's date: the same in every run
-    dir_ = new fs::path(fs::path(CLOUDRP_BINARY_DIR) / "slice_outliers_test");
+    // ctest runs each test in a process of its own, several at once: one directory each.
+    dir_ = new fs::path(fs::temp_directory_path() / ("cloudrp_slice_outliers_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     SynthRequest r;
@@ -71,6 +73,7 @@ class SliceOutliers : public ::testing::Test {
                                                    at("plots")}));
   }
   static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
     delete clean_run_;
     delete strays_run_;
     delete strays_;
