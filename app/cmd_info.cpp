@@ -38,8 +38,7 @@ int run_info(const InfoOptions& o) {
   const BoundingBox box = bounding_box(cloud.points);
   const CloudKdTree tree(cloud.points);
   const double spacing = point_spacing(cloud.points, tree, nullptr);
-  OutlierParams op = o.outliers.params();
-  const OutlierResult out = detect_outliers(cloud.points, tree, spacing, op);
+  const OutlierResult out = detect_outliers(cloud.points, tree, spacing, o.outliers.params());
   if (o.json) {
     nlohmann::json j;
     j["file"] = o.file;

@@ -100,7 +100,7 @@ import json, sys
 j = json.load(open(sys.argv[1])); t = j["times_s"]; o = j["outliers"]
 slice_s = t["total"] - t["load"]
 det, tree = t["outliers"], t["tree_and_spacing"]
-print(f"  points {j['cloud']['points']}, left out {o['count']} ({o['isolated']} isolated, {o['small_cluster']} in {o['clusters']} clusters); slice exit {sys.argv[2]}")
+print(f"  points {j['cloud']['points']}, left out {o['count']} ({o['isolated']} isolated, {o['small_cluster']} in {o['clusters']} small cluster(s)); slice exit {sys.argv[2]}")
 print(f"  slice {slice_s:.2f} s (load {t['load']:.2f} s apart); k-d tree and spacing {tree:.3f} s; detection {det:.3f} s")
 print(f"  detection / slice = {100 * det / slice_s:.2f} %; (tree + detection) / slice = {100 * (det + tree) / slice_s:.2f} %  (limit 10 %)")
 ok = o["count"] == 44 and (det + tree) < 0.1 * slice_s
