@@ -67,7 +67,9 @@ int run_probe(const ProbeOptions& o) {
                         {"error_code", static_cast<int>(st.error)},
                         {"error", std::string(protocol::to_string(st.error))},
                         {"job_id", fmt::format("{:016x}", st.job_id)},
-                        {"owner", fmt::format("{:016x}", st.owner)},
+                        // the machine never shows the token (protocol 1.2), only this
+                        {"owner_fingerprint", st.job_id ? nlohmann::json(fmt::format("{:08x}", st.owner_fingerprint))
+                                                        : nlohmann::json()},
                         {"layer_count", st.layer_count},
                         {"queue_depth", st.queue_depth},
                         {"queue_capacity", st.queue_capacity}};
@@ -98,7 +100,8 @@ int run_probe(const ProbeOptions& o) {
   row("completed", fmt::format("{} layers", st.layers_completed));
   row("error", fmt::format("{} ({})", static_cast<int>(st.error), protocol::to_string(st.error)));
   if (st.job_id != 0) {
-    row("job", fmt::format("{:016x}, owner {:016x}, {} layers", st.job_id, st.owner, st.layer_count));
+    row("job", fmt::format("{:016x}, {} layers, held by a controller (owner fingerprint {:08x})",
+                           st.job_id, st.layer_count, st.owner_fingerprint));
     row("committed", st.has_committed ? fmt::format("up to layer {} (crc {:08x})", st.last_committed,
                                                     st.last_crc)
                                       : "none");

@@ -21,6 +21,7 @@
 #include "sim/faulty_device.h"
 #include "sim/server.h"
 #include "sim/sim_machine.h"
+#include "sim/store_disk.h"
 
 namespace cloudrp::app {
 namespace {
@@ -72,8 +73,8 @@ int run_sim(const SimCliOptions& o) {
     if (!is_loopback(o.bind))
       std::fprintf(stderr,
                    "cloudrp sim: warning: --bind %s serves beyond this host, and the protocol has "
-                   "no authentication: anyone who reaches the port can read the machine and, "
-                   "knowing the owner token it shows, change its job\n",
+                   "no authentication: anyone who reaches the port can read the machine, and "
+                   "anyone who sees the traffic can learn the owner token and change its job\n",
                    o.bind.c_str());
   }
   const sim::FaultPlan plan = sim::parse_fault_plan(o.faults);
@@ -88,6 +89,9 @@ int run_sim(const SimCliOptions& o) {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
+  // The power-cut seam counts every write and sync of the state directory from here on.
+  if (plan.power_cut_at > 0) sim::disk::set_power_cut(sim::disk::PowerCut::cut, plan.power_cut_at);
+  else if (plan.power_cut_count) sim::disk::set_power_cut(sim::disk::PowerCut::count);
   sim::FaultInjector faults(plan);
   sim::SimOptions so;
   so.state_dir = o.state_dir;
@@ -124,6 +128,9 @@ int run_sim(const SimCliOptions& o) {
   std::printf("cloudrp sim: stopping on signal %d (%s, %u layers built; faults injected: %s)\n",
               sig, std::string(protocol::to_string(end.state)).c_str(), end.completed,
               faults.tally().c_str());
+  if (plan.power_cut_at > 0 || plan.power_cut_count)
+    std::printf("cloudrp sim: power-cut points: %llu (writes and syncs of the state directory)\n",
+                static_cast<unsigned long long>(sim::disk::points()));
   std::fflush(stdout);
   return 0;
 }
@@ -163,7 +170,10 @@ CLOUDRP_COMMAND(sim, 80, "Run the simulated RP machine (Modbus TCP/RTU or serial
                                  "  corrupt-every=N    corrupt every Nth reply frame\n"
                                  "  stall-ms=M[@N]     delay replies M ms (only request N with @N)\n"
                                  "  power-loss-at=N    die by SIGKILL after N layers built\n"
-                                 "  power-loss-during=N  die by SIGKILL while building layer N");
+                                 "  power-loss-during=N  die by SIGKILL while building layer N\n"
+                                 "  power-cut=N        cut the power before the Nth write/sync of the\n"
+                                 "                     state dir: unsynced data lost, then SIGKILL\n"
+                                 "  power-cut=count    count those points; printed when the sim stops");
                   return [o] { return run_sim(*o); };
                 });
 

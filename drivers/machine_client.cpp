@@ -28,7 +28,7 @@ bool is_refusal(const LinkError& e) {
          e.device_code() == static_cast<int>(protocol::DeviceException::device_failure);
 }
 
-MachineStatus decode_status(const std::vector<std::uint16_t>& w) {
+MachineStatus decode_status(const std::vector<std::uint16_t>& w, std::uint16_t version) {
   // w holds registers 15..39, or 15..44 from a machine whose protocol has register 44.
   auto at = [&](std::uint16_t r) { return &w[r - reg::state]; };
   MachineStatus s;
@@ -40,7 +40,11 @@ MachineStatus decode_status(const std::vector<std::uint16_t>& w) {
   s.last_committed = s.has_committed ? last : 0;
   s.last_crc = protocol::get_u32(at(reg::last_crc));
   s.job_id = protocol::get_u64(at(reg::job_id));
-  s.owner = protocol::get_u64(at(reg::owner));
+  // Since 1.2 the machine shows only the owner's fingerprint; a 1.0 or 1.1 machine shows
+  // the token itself, of which the client keeps nothing but the fingerprint either.
+  s.owner_fingerprint = protocol::has_owner_fingerprint(version)
+                            ? protocol::get_u32(at(reg::owner_fingerprint))
+                            : protocol::owner_fingerprint(protocol::get_u64(at(reg::owner_fingerprint)));
   s.layer_count = protocol::get_u32(at(reg::layer_count));
   const std::uint32_t b = protocol::get_u32(at(reg::building));
   s.is_building = b != protocol::kNone32;
@@ -51,6 +55,10 @@ MachineStatus decode_status(const std::vector<std::uint16_t>& w) {
   s.chunk_words = *at(reg::chunk_words);
   if (w.size() > reg::pause_cause - reg::state)
     s.pause_cause = static_cast<protocol::PauseCause>(*at(reg::pause_cause));
+  if (w.size() > reg::jobs_begun + 1 - reg::state) {
+    s.store_id = protocol::get_u64(at(reg::store_id));
+    s.jobs_begun = protocol::get_u32(at(reg::jobs_begun));
+  }
   return s;
 }
 
@@ -199,8 +207,10 @@ MachineIdentity MachineClient::identify() {
 
 MachineStatus MachineClient::status() {
   if (!version_) version_ = read(reg::version, 1)[0];
-  const std::uint16_t end = protocol::has_pause_cause(*version_) ? reg::pause_cause + 1 : reg::result_code;
-  return decode_status(read(reg::state, static_cast<std::uint16_t>(end - reg::state)));
+  const std::uint16_t end = protocol::has_store_id(*version_)      ? reg::readable_end
+                            : protocol::has_pause_cause(*version_) ? reg::pause_cause + 1
+                                                                   : reg::result_code;
+  return decode_status(read(reg::state, static_cast<std::uint16_t>(end - reg::state)), *version_);
 }
 
 JobStart MachineClient::begin_job(std::uint64_t job_id, std::uint64_t owner,

@@ -56,7 +56,8 @@ struct MachineIdentity {
   double envelope_mm(int axis) const { return envelope_um[static_cast<std::size_t>(axis)] / 1000.0; }
 };
 
-// Registers 15..39 (and 44 on a protocol 1.1 machine): what the machine is doing.
+// Registers 15..39 (and 44 from a protocol 1.1 machine, 44..50 from 1.2): what the
+// machine is doing.
 struct MachineStatus {
   MachineState state = MachineState::idle;
   std::uint32_t layers_completed = 0;   // built in the current job: layers 0..n-1
@@ -65,7 +66,9 @@ struct MachineStatus {
   std::uint32_t last_committed = 0;     // its index (valid if has_committed)
   std::uint32_t last_crc = 0;           // its CRC-32
   std::uint64_t job_id = 0;             // 0: no job
-  std::uint64_t owner = 0;              // owner token of the job
+  // The job owner's fingerprint (protocol::owner_fingerprint of its token; 0: no job). The
+  // token itself is never readable: owned_by() compares a token against it.
+  std::uint32_t owner_fingerprint = 0;
   std::uint32_t layer_count = 0;        // layers in the job
   bool is_building = false;             // a layer is being built now
   std::uint32_t building = 0;           // its index (valid if is_building)
@@ -76,6 +79,16 @@ struct MachineStatus {
   // Why the job is paused (register 44); none when not paused. nullopt: a protocol 1.0
   // machine, which does not say.
   std::optional<protocol::PauseCause> pause_cause;
+  // The machine's state storage (registers 45..50, protocol 1.2): its id, and the jobs
+  // begun on it. nullopt / 0 from an older machine.
+  std::optional<std::uint64_t> store_id;
+  std::uint32_t jobs_begun = 0;
+
+  // True when the job's owner has this token (up to the fingerprint's 2^-32 chance of
+  // another token sharing it; the machine still checks the whole token on every command).
+  bool owned_by(std::uint64_t token) const {
+    return token != 0 && owner_fingerprint == protocol::owner_fingerprint(token);
+  }
 
   // The index the machine expects next (0 if nothing committed).
   std::uint32_t next_index() const { return has_committed ? last_committed + 1 : 0; }

@@ -118,7 +118,7 @@ class Runner {
                      fmt::format("{}: the job was aborted at the machine after {} of {} layers",
                                  o_.machine_name, st.layers_completed, n_));
     }
-    if (st.job_id != job_id() || st.owner != owner() || st.state == MachineState::paused ||
+    if (st.job_id != job_id() || !st.owned_by(owner()) || st.state == MachineState::paused ||
         st.state == MachineState::idle) {
       notice(fmt::format("the machine {} (state {}, {} layers built): reconciling again",
                          st.state == MachineState::paused ? "holds the job paused" : "no longer holds the job",
@@ -195,13 +195,14 @@ class Runner {
                                  "run `{}`",
                                  o_.machine_name, protocol::to_string(st.state), to_hex(st.job_id),
                                  st.layers_completed, st.layer_count, o_.resume_command));
-    if (ours && st.owner != owner() && active(st.state))
+    if (ours && !st.owned_by(owner()) && active(st.state))
       throw JobError(JobError::Kind::other_job,
                      fmt::format("{}: another controller owns this job on the machine (owner "
-                                 "{}, the journal's is {}); stop that controller, or abort the "
-                                 "job at the machine and send again",
-                                 o_.machine_name, to_hex(st.owner), to_hex(owner())));
-    const bool held = ours && st.owner == owner();
+                                 "fingerprint {:08x}, the journal's token has {:08x}); stop that "
+                                 "controller, or abort the job at the machine and send again",
+                                 o_.machine_name, st.owner_fingerprint,
+                                 protocol::owner_fingerprint(owner())));
+    const bool held = ours && st.owned_by(owner());
     if (held && st.state == MachineState::aborted) {
       journal_.finish(JournalState::End::aborted);
       throw JobError(JobError::Kind::no_journal,
@@ -214,7 +215,16 @@ class Runner {
     // never told. The intent record tells them apart: once begin_job may have reached the
     // machine (an earlier run wrote the intent, or this run's begin was acknowledged), a
     // machine without the job is not given it again.
-    if (!held && js.confirmed_count == 0 && (begun_before_ || begin_acked_))
+    // A machine that shows the same state storage and the same count of jobs begun as the
+    // intent recorded never made that begin_job durable (it lost power first, or never got
+    // it): it built nothing of the job, which is begun now as if for the first time.
+    const bool begin_never_took = !held && js.confirmed_count == 0 && begun_before_ && !begin_acked_ &&
+                                  js.intent_store && st.store_id && *js.intent_store == *st.store_id &&
+                                  js.intent_jobs_begun == st.jobs_begun;
+    if (begin_never_took)
+      notice(fmt::format("the machine never took this job's begin (same state storage, still {} jobs "
+                         "begun on it): it built nothing of it; beginning it now", st.jobs_begun));
+    if (!held && js.confirmed_count == 0 && (begun_before_ || begin_acked_) && !begin_never_took)
       inconsistent(fmt::format("the journal records that this controller began the job on the "
                                "machine, but the machine has no record of it (it reports {}, job "
                                "{}): it lost its state or was given another job since, and may "
@@ -235,7 +245,9 @@ class Runner {
       notice("the machine had already built every layer of this job");
       return true;
     }
-    journal_.note_begin();  // durable before the first command that changes the machine
+    // Durable before the first command that changes the machine, with what the machine
+    // shows of its storage now (the test above, on a later attach).
+    journal_.note_begin(st.store_id, st.jobs_begun);
     const drivers::JobStart start = client_->begin_job(job_id(), owner(), static_cast<std::uint32_t>(n_));
     begin_acked_ = true;
     st = start.status;

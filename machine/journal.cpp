@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "drivers/protocol/crc32.h"
+#include "drivers/protocol/durable_io.h"
 #include "machine/job_id.h"
 #include "slicer/io/format_error.h"
 
@@ -81,6 +82,10 @@ void apply_record(JournalState& s, const json& j) {
     }
   } else if (j.contains("intent")) {
     if (j.at("intent").get<std::string>() != "begin") throw std::invalid_argument("unknown intent");
+    if (!s.begun && j.contains("store")) {
+      s.intent_store = from_hex(j.at("store").get<std::string>());
+      s.intent_jobs_begun = j.at("jobs_begun").get<std::uint32_t>();
+    }
     s.begun = true;
   } else if (j.contains("end")) {
     const std::string e = j.at("end").get<std::string>();
@@ -150,12 +155,10 @@ std::string slurp(const std::filesystem::path& path) {
   return text;
 }
 
-void fsync_dir(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+// A failed sync stops the run: what the journal says must be on disk before the
+// controller acts on it.
+void check(const protocol::DurableFailure& f, const std::filesystem::path& journal) {
+  if (f) throw FormatError(journal, "cannot make the journal durable: " + f.message());
 }
 
 int open_append(const std::filesystem::path& path) {
@@ -182,9 +185,9 @@ JournalState read_journal(const std::filesystem::path& path) {
 
 Journal Journal::create(const std::filesystem::path& path, const JournalHeader& header) {
   if (header.layer_count > kMaxLayers) throw FormatError(path, "layer count out of range");
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw FormatError(path.parent_path(), "cannot create the state directory: " + ec.message());
+  if (path.has_parent_path())
+    if (const auto f = protocol::create_directories_durably(path.parent_path()))
+      throw FormatError(path.parent_path(), "cannot create the state directory: " + f.message());
   // A temporary of our own: unique name, created exclusively (mkostemp: O_CREAT|O_EXCL),
   // so no other process's file, and nothing a stale name points to, is ever written.
   std::string tmp_name = path.string() + ".new-XXXXXX";
@@ -193,15 +196,21 @@ Journal Journal::create(const std::filesystem::path& path, const JournalHeader& 
   if (wfd < 0) throw FormatError(path, std::string("cannot create a temporary file: ") + std::strerror(errno));
   const std::string line = header_line(header);
   const bool ok = ::fchmod(wfd, 0644) == 0 &&
-                  ::write(wfd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
-                  ::fsync(wfd) == 0;
+                  ::write(wfd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  const int write_err = errno;
+  const protocol::DurableFailure synced = ok ? protocol::sync_file(wfd, tmp) : protocol::DurableFailure{};
   ::close(wfd);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (!ok || synced) {
+    ::unlink(tmp.c_str());
+    if (!ok) throw FormatError(path, std::string("cannot write the journal: ") + std::strerror(write_err));
+    check(synced, path);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
     throw FormatError(path, std::string("cannot write the journal: ") + std::strerror(err));
   }
-  fsync_dir(path.parent_path());
+  check(protocol::sync_directory(path.parent_path()), path);
   JournalState s;
   s.header = header;
   s.confirmed.assign(header.layer_count, false);
@@ -211,11 +220,20 @@ Journal Journal::create(const std::filesystem::path& path, const JournalHeader& 
 Journal Journal::reopen(const std::filesystem::path& path) {
   const std::string text = slurp(path);
   auto [state, good] = parse(path, text);
+  const int fd = open_append(path);
   if (good < text.size()) {
-    if (::truncate(path.c_str(), static_cast<off_t>(good)) != 0)
-      throw FormatError(path, std::string("cannot drop the torn last record: ") + std::strerror(errno));
+    if (::ftruncate(fd, static_cast<off_t>(good)) != 0) {
+      const int err = errno;
+      ::close(fd);
+      throw FormatError(path, std::string("cannot drop the torn last record: ") + std::strerror(err));
+    }
+    // The cut is on disk before anything is appended after it.
+    if (const auto f = protocol::sync_file(fd, path)) {
+      ::close(fd);
+      check(f, path);
+    }
   }
-  return Journal(path, open_append(path), std::move(state));
+  return Journal(path, fd, std::move(state));
 }
 
 Journal::Journal(std::filesystem::path path, int fd, JournalState state)
@@ -249,7 +267,7 @@ void Journal::append(const std::string& line) {
     if (n <= 0) throw FormatError(path_, std::string("cannot append: ") + std::strerror(errno));
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd_) != 0) throw FormatError(path_, std::string("fsync failed: ") + std::strerror(errno));
+  check(protocol::sync_file(fd_, path_), path_);
 }
 
 void Journal::confirm(std::size_t index) {
@@ -260,10 +278,17 @@ void Journal::confirm(std::size_t index) {
   ++state_.confirmed_count;
 }
 
-void Journal::note_begin() {
+void Journal::note_begin(std::optional<std::uint64_t> store, std::uint32_t jobs_begun) {
   if (state_.begun) return;
-  append(sealed({{"intent", "begin"}}));
+  json j = {{"intent", "begin"}};
+  if (store) {
+    j["store"] = to_hex(*store);
+    j["jobs_begun"] = jobs_begun;
+  }
+  append(sealed(std::move(j)));
   state_.begun = true;
+  state_.intent_store = store;
+  state_.intent_jobs_begun = store ? jobs_begun : 0;
 }
 
 void Journal::finish(JournalState::End end) {

@@ -3,13 +3,21 @@
 // One append-only file per job in the state dir (journal_path()), JSON lines:
 //   {"journal":"cloudrp-send","version":2,"job_id":"<16 hex>","owner":"<16 hex>",
 //    "layers":N,"job":"part.cli","profile":"p.yaml","machine":"NAME"}     header, first
-//   {"intent":"begin"}              the controller is about to begin the job on the machine:
+//   {"intent":"begin","store":"<16 hex>","jobs_begun":R}
+//                                   the controller is about to begin the job on the machine:
 //                                   written (and fsync'd) before its first begin_job, so a
-//                                   journal without it never told the machine anything
+//                                   journal without it never told the machine anything.
+//                                   store, jobs_begun (a protocol 1.2 machine): its state
+//                                   storage's id and jobs begun there, read just before; a
+//                                   machine that still shows both never made the begin
+//                                   durable, so it built nothing of the job
 //   {"confirmed":I}                 machine layer I was confirmed committed by the machine
 //   {"end":"done"} | {"end":"aborted"}                   the job is over, either way
 // Every record is written with one write(2) and fsync'd before the call returns, so a
-// record that is in the journal was on disk before the controller acted on it.
+// record that is in the journal was on disk before the controller acted on it. Every sync
+// is checked (drivers/protocol/durable_io.h): the file's, and its directory's when the
+// journal is created (a new state directory and its parent too); a failed one throws
+// FormatError, which stops the run with its one-line message.
 // Version 2 (written since): every record, the header too, carries "crc":"<8 hex>", the
 // CRC-32 of the record's JSON without it (keys sorted, as nlohmann dumps them); a record
 // whose CRC does not match was altered and counts as damaged (torn if it is the last).
@@ -50,6 +58,8 @@ struct JournalState {
   std::size_t confirmed_count = 0;
   End end = End::open;
   bool begun = false;              // the intent record is there: begin_job may have reached the machine
+  std::optional<std::uint64_t> intent_store;  // the machine's store id then (protocol 1.2)
+  std::uint32_t intent_jobs_begun = 0;        // and the jobs begun on it then
   bool torn_tail = false;          // a torn last record was dropped
   bool sealed = false;             // version 2: every record carries its CRC
 
@@ -88,7 +98,9 @@ class Journal {
   void confirm(std::size_t index);
   // Record the intent to begin the job on the machine (no-op if recorded). Durable when it
   // returns; call it before the first command that changes the machine. Throws FormatError.
-  void note_begin();
+  // store, jobs_begun: the machine's (MachineStatus::store_id, jobs_begun) as read just
+  // before, when it shows them (protocol 1.2).
+  void note_begin(std::optional<std::uint64_t> store = std::nullopt, std::uint32_t jobs_begun = 0);
   void finish(JournalState::End end);  // done or aborted
 
  private:

@@ -24,7 +24,7 @@ Int number(const std::string& spec, std::string_view s, Int lo, Int hi) {
 
 bool FaultPlan::any() const {
   return drop_after || busy_every || error_at >= 0 || corrupt_every || stall_ms ||
-         power_loss_at >= 0 || power_loss_during >= 0;
+         power_loss_at >= 0 || power_loss_during >= 0 || power_cut_at > 0 || power_cut_count;
 }
 
 std::string FaultPlan::describe() const {
@@ -38,6 +38,8 @@ std::string FaultPlan::describe() const {
                              : fmt::format("stall-ms={}", stall_ms));
   if (power_loss_at >= 0) add(fmt::format("power-loss-at={}", power_loss_at));
   if (power_loss_during >= 0) add(fmt::format("power-loss-during={}", power_loss_during));
+  if (power_cut_at > 0) add(fmt::format("power-cut={}", power_cut_at));
+  if (power_cut_count) add("power-cut=count");
   return s;
 }
 
@@ -77,10 +79,18 @@ FaultPlan parse_fault_plan(const std::vector<std::string>& specs) {
       p.power_loss_at = number<std::int64_t>(spec, value, 1, kBig);
     } else if (name == "power-loss-during") {
       p.power_loss_during = number<std::int64_t>(spec, value, 0, kBig);
+    } else if (name == "power-cut") {
+      if (value == "count") {
+        p.power_cut_count = true;
+        p.power_cut_at = 0;
+      } else {
+        p.power_cut_at = number<std::uint64_t>(spec, value, 1, kBig);
+        p.power_cut_count = false;
+      }
     } else {
       throw std::invalid_argument(fmt::format(
           "--fault '{}': unknown fault '{}' (drop-after, busy-every, error-at, corrupt-every, "
-          "stall-ms, power-loss-at, power-loss-during)", spec, name));
+          "stall-ms, power-loss-at, power-loss-during, power-cut)", spec, name));
     }
   }
   return p;

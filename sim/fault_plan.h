@@ -18,6 +18,13 @@
 //   power-loss-during=N die by SIGKILL in the middle of building layer N (0-based index),
 //                       once its start is on disk: the restarted machine holds the job
 //                       "interrupted" (pause cause 5) and waits for the operator's word.
+//   power-cut=N         cut the power just before the Nth write or sync of the state
+//                       directory (store_disk.h): what was written since each file's
+//                       last sync is lost, unsynced renames, creations and removals are
+//                       undone, and the machine dies by SIGKILL.
+//   power-cut=count     cut nothing; count those points and print how many there were
+//                       when the sim stops ("power-cut points: N"), for a test that cuts
+//                       at every one in turn.
 // parse_fault_plan() throws std::invalid_argument naming the option and the value.
 #pragma once
 
@@ -40,6 +47,8 @@ struct FaultPlan {
   std::uint32_t stall_at = 0;       // 0: every request
   std::int64_t power_loss_at = -1;  // layers built, -1: off
   std::int64_t power_loss_during = -1;  // layer index, -1: off
+  std::uint64_t power_cut_at = 0;   // write/sync point to cut the power before, 0: off
+  bool power_cut_count = false;     // count the write/sync points
 
   bool any() const;
   std::string describe() const;  // "busy-every=5 corrupt-every=7", "" if none

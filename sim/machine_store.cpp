@@ -9,9 +9,13 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "drivers/protocol/durable_io.h"
+#include "sim/store_disk.h"
 
 namespace cloudrp::sim {
 namespace fs = std::filesystem;
@@ -27,26 +31,6 @@ std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
 std::uint64_t parse_hex64(const json& j) {
   return std::stoull(j.get<std::string>(), nullptr, 16);
-}
-
-void fsync_dir(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
-void write_all(int fd, const fs::path& file, const char* p, std::size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      fail(file, std::string("write: ") + std::strerror(errno));
-    }
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
 }
 
 std::string slurp(const fs::path& file) {
@@ -80,9 +64,11 @@ std::vector<json> read_lines(const fs::path& file) {
     good_end = start;
   }
   if (good_end < text.size()) {
-    std::error_code ec;
-    fs::resize_file(file, good_end, ec);
-    if (ec) fail(file, "cannot cut the torn last line: " + ec.message());
+    try {
+      disk::truncate_synced(file, static_cast<off_t>(good_end));
+    } catch (const std::runtime_error& e) {
+      fail(file, std::string("cannot cut the torn last line: ") + e.what());
+    }
   }
   return out;
 }
@@ -110,12 +96,48 @@ protocol::PauseCause pause_from(const std::string& s, const fs::path& file) {
   fail(file, fmt::format("unknown pause cause '{}'", s));
 }
 
+// The storage's id: read, or made once (random, non-zero), synced with its directory
+// before the machine serves. Outside the power-cut seam: it is made before any client
+// can begin a job, like the machine's serial number.
+std::uint64_t load_or_make_store_id(const fs::path& file) {
+  std::error_code ec;
+  if (fs::exists(file, ec)) {
+    const std::string text = slurp(file);
+    std::uint64_t v = 0;
+    if (text.size() != 17 || text[16] != '\n' ||
+        text.find_first_not_of("0123456789abcdef") != 16 ||
+        (v = std::stoull(text.substr(0, 16), nullptr, 16)) == 0)
+      fail(file, "not a store id (16 hex digits): restore it, or start on a fresh --state-dir");
+    return v;
+  }
+  std::random_device rd;
+  std::uint64_t v = 0;
+  while (v == 0) v = (std::uint64_t{rd()} << 32) ^ rd();
+  const std::string line = hex64(v) + "\n";
+  std::string tmp = file.string() + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);
+  if (fd < 0) fail(file, std::string("cannot create a temporary file: ") + std::strerror(errno));
+  const bool written = ::fchmod(fd, 0644) == 0 &&
+                       ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  const int err = errno;
+  const auto synced = written ? protocol::sync_file(fd, tmp) : protocol::DurableFailure{};
+  ::close(fd);
+  if (!written || synced || ::rename(tmp.c_str(), file.c_str()) != 0) {
+    const int e = written && !synced ? errno : err;
+    ::unlink(tmp.c_str());
+    fail(file, synced ? synced.message() : std::string("cannot write: ") + std::strerror(e));
+  }
+  if (const auto f = protocol::sync_directory(file.parent_path())) fail(file, f.message());
+  return v;
+}
+
 }  // namespace
 
 MachineStore::MachineStore(fs::path dir) : dir_(std::move(dir)) {
   std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) fail(dir_, "cannot create the state directory: " + ec.message());
+  // A new state directory, durably (its entry in its parent is synced too).
+  if (const auto f = protocol::create_directories_durably(dir_))
+    fail(dir_, "cannot create the state directory: " + f.message());
   try {
     lock_ = std::make_unique<protocol::StateDirLock>(dir_, "cloudrp sim");
   } catch (const protocol::StateDirBusy& e) {
@@ -126,6 +148,7 @@ MachineStore::MachineStore(fs::path dir) : dir_(std::move(dir)) {
     if (fs::exists(dir_ / legacy, ec))
       fail(dir_ / legacy, "state of an older cloudrp sim (one file per layer); this one keeps a "
                           "journal per job: start it on a fresh --state-dir");
+  store_id_ = load_or_make_store_id(dir_ / "store-id");
   const fs::path probe = dir_ / ".writable";
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail(dir_, std::string("state directory not writable: ") + std::strerror(errno));
@@ -145,43 +168,39 @@ fs::path MachineStore::journal_path(const StoredJob& job) const {
 
 void MachineStore::atomic_write(const fs::path& file, const std::string& bytes) {
   // A temporary of a unique name, created exclusively (mkostemp): nothing left at a fixed
-  // name, or pointing from it, is ever written through.
+  // name, or pointing from it, is ever written through. Synced, renamed, the directory
+  // synced: after a power cut the file is the old one or the whole new one.
   std::string tmp_name = file.string() + ".tmp-XXXXXX";
-  const int fd = ::mkostemp(tmp_name.data(), O_CLOEXEC);
+  const int fd = disk::make_temp(tmp_name);
   const fs::path tmp = tmp_name;
-  if (fd < 0) fail(file, std::string("cannot create a temporary file: ") + std::strerror(errno));
-  auto give_up = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    fail(tmp, what + ": " + std::strerror(err));
-  };
   try {
-    write_all(fd, tmp, bytes.data(), bytes.size());
+    if (::fchmod(fd, 0644) != 0) fail(tmp, std::string("fchmod: ") + std::strerror(errno));
+    disk::write_all(fd, tmp, bytes.data(), bytes.size());
+    disk::sync(fd, tmp);
   } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
+    disk::close_file(fd);
+    std::error_code ec;
+    fs::remove(tmp, ec);
     throw;
   }
-  if (::fchmod(fd, 0644) != 0) give_up("fchmod");
-  if (::fsync(fd) != 0) give_up("fsync");
-  ::close(fd);
-  if (::rename(tmp.c_str(), file.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail(file, std::string("rename: ") + std::strerror(err));
+  disk::close_file(fd);
+  try {
+    disk::rename(tmp, file);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
-  fsync_dir(file.parent_path());
+  disk::sync_dir(file.parent_path());
 }
 
 void MachineStore::append_line(int& fd, const fs::path& file, const std::string& line) {
   if (fd < 0) {
-    fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd < 0) fail(file, std::string("open: ") + std::strerror(errno));
-    fsync_dir(dir_);
+    fd = disk::open_file(file, O_WRONLY | O_CREAT | O_APPEND, 0644);
+    disk::sync_dir(dir_);  // a file just made: its name on disk before its first line
   }
-  write_all(fd, file, line.data(), line.size());
-  if (::fdatasync(fd) != 0) fail(file, std::string("fdatasync: ") + std::strerror(errno));
+  disk::write_all(fd, file, line.data(), line.size());
+  disk::sync_data(fd, file);
 }
 
 LoadedState MachineStore::load() {
@@ -283,9 +302,11 @@ LoadedState MachineStore::load() {
                               "together", i, st.built[i].crc, st.built[i].z_nm, jfile.string(),
                               st.commits[i].crc, st.commits[i].z_nm));
   if (scan.good_end < bytes.size()) {  // a torn tail: a commit never acknowledged
-    std::error_code ec;
-    fs::resize_file(jfile, scan.good_end, ec);
-    if (ec) fail(jfile, "cannot cut the torn tail: " + ec.message());
+    try {
+      disk::truncate_synced(jfile, static_cast<off_t>(scan.good_end));
+    } catch (const std::runtime_error& e) {
+      fail(jfile, std::string("cannot cut the torn tail: ") + e.what());
+    }
   }
   return st;
 }
@@ -315,8 +336,10 @@ void MachineStore::begin_journal(const StoredJob& job) {
   journal_torn_ = false;
   std::error_code ec;
   const fs::path mine = journal_path(job);
+  std::vector<fs::path> old;
   for (const auto& e : fs::directory_iterator(dir_, ec))
-    if (e.path().extension() == ".journal" && e.path() != mine) fs::remove(e.path(), ec);
+    if (e.path().extension() == ".journal" && e.path() != mine) old.push_back(e.path());
+  for (const auto& p : old) disk::remove(p);  // synced with the new one's directory sync
   atomic_write(mine, encode_journal_header({job.id, job.run}));
   open_journal(job);
 }
@@ -325,8 +348,7 @@ void MachineStore::open_journal(const StoredJob& job) {
   if (journal_fd_ >= 0 && journal_job_ == job.id && journal_run_ == job.run) return;
   if (journal_fd_ >= 0) ::close(journal_fd_);
   const fs::path file = journal_path(job);
-  journal_fd_ = ::open(file.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (journal_fd_ < 0) fail(file, std::string("open: ") + std::strerror(errno));
+  journal_fd_ = disk::open_file(file, O_WRONLY | O_APPEND);
   journal_job_ = job.id;
   journal_run_ = job.run;
 }
@@ -340,13 +362,17 @@ void MachineStore::append_commit(const StoredJob& job, const CommitRecord& c,
   const off_t end = ::lseek(journal_fd_, 0, SEEK_END);
   if (end < 0) fail(file, std::string("lseek: ") + std::strerror(errno));
   try {
-    write_all(journal_fd_, file, rec.data(), rec.size());
-    if (::fdatasync(journal_fd_) != 0) fail(file, std::string("fdatasync: ") + std::strerror(errno));
+    disk::write_all(journal_fd_, file, rec.data(), rec.size());
+    disk::sync_data(journal_fd_, file);
   } catch (...) {
     // Not acknowledged: take the record back, so that a later commit does not land
     // behind a torn one (which load would stop at). If even that fails, no commit of
     // this job may be appended any more.
-    if (::ftruncate(journal_fd_, end) != 0) journal_torn_ = true;
+    try {
+      disk::truncate(journal_fd_, file, end);
+    } catch (const std::exception&) {
+      journal_torn_ = true;
+    }
     throw;
   }
 }

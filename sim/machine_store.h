@@ -16,6 +16,9 @@
 //   build-log.jsonl    one line per layer built {job, run, layer, z, thickness, loops,
 //                      vertices, crc, z_nm, time}, appended and fdatasynced; never rewritten
 //                      except to cut a torn last line. It is the truth about what was built.
+//   store-id           16 hex digits and a newline: this state storage's id (status
+//                      registers 45..48), random, made (durably) when the directory is
+//                      first used; a wiped or new directory gets a new one.
 //   build-starts.jsonl one line per layer the machine starts building {job, run, layer,
 //                      time}, appended and fdatasynced before the build begins: a start
 //                      without its build-log line is a layer a power cut interrupted.
@@ -31,6 +34,7 @@
 // Threads: append_build() and append_start() (one thread) may run while another thread
 // calls the other methods (they have their own files); those others must not run
 // concurrently with each other.
+// Every write and sync goes through store_disk.h (checked; the power-cut test seam).
 // Errors are std::runtime_error naming the file and what failed.
 #pragma once
 
@@ -104,6 +108,7 @@ class MachineStore {
   void append_start(const StoredJob& job, std::uint32_t layer);
 
   const std::filesystem::path& dir() const { return dir_; }
+  std::uint64_t store_id() const { return store_id_; }
   std::filesystem::path journal_path(const StoredJob& job) const;
 
  private:
@@ -113,6 +118,7 @@ class MachineStore {
 
   std::filesystem::path dir_;
   std::unique_ptr<protocol::StateDirLock> lock_;  // held for the store's lifetime
+  std::uint64_t store_id_ = 0;
   int journal_fd_ = -1;
   std::uint64_t journal_job_ = 0;   // which job's journal journal_fd_ appends to
   std::uint32_t journal_run_ = 0;

@@ -26,7 +26,7 @@ constexpr std::int64_t kTolNm = 10;  // thickness and z tolerance: rounding of m
 SimMachine::SimMachine(const config::MachineProfile& profile, SimOptions options)
     : profile_(profile), options_(std::move(options)), store_(options_.state_dir) {
   restore();
-  worker_ = std::thread([this] { worker(); });
+  if (options_.build_thread) worker_ = std::thread([this] { worker(); });
 }
 
 SimMachine::~SimMachine() { stop(); }
@@ -171,7 +171,8 @@ std::vector<std::uint16_t> SimMachine::image(std::uint64_t client) const {
                     any ? static_cast<std::uint32_t>(committed_.size() - 1) : protocol::kNone32);
   protocol::put_u32(&w[reg::last_crc], any ? committed_.back().crc : 0);
   protocol::put_u64(&w[reg::job_id], job_ ? job_->id : 0);
-  protocol::put_u64(&w[reg::owner], job_ ? job_->owner : 0);
+  // Never the token (since 1.2): a reader could otherwise take the job over.
+  protocol::put_u32(&w[reg::owner_fingerprint], job_ ? protocol::owner_fingerprint(job_->owner) : 0);
   protocol::put_u32(&w[reg::layer_count], job_ ? job_->layer_count : 0);
   protocol::put_u32(&w[reg::building], building_now_ ? completed_ : protocol::kNone32);
   w[reg::queue_depth] = static_cast<std::uint16_t>(queue_.size());
@@ -185,6 +186,8 @@ std::vector<std::uint16_t> SimMachine::image(std::uint64_t client) const {
   w[reg::result_opcode] = r.opcode;
   w[reg::pause_cause] = static_cast<std::uint16_t>(
       state_ == MachineState::paused ? pause_cause_ : protocol::PauseCause::none);
+  protocol::put_u64(&w[reg::store_id], store_.store_id());
+  protocol::put_u32(&w[reg::jobs_begun], job_ ? job_->run : 0);
   return w;
 }
 
@@ -428,13 +431,28 @@ SimMachine::Outcome SimMachine::control(Opcode op, std::uint64_t owner) {
   }
 }
 
+bool SimMachine::can_build() const {
+  return state_ == MachineState::building && queue_.count(completed_) > 0;
+}
+
 void SimMachine::worker() {
   std::unique_lock lock(mu_);
   for (;;) {
-    wake_.wait(lock, [&] {
-      return stopping_ || (state_ == MachineState::building && queue_.count(completed_));
-    });
+    wake_.wait(lock, [&] { return stopping_ || can_build(); });
     if (stopping_) return;
+    build_layer(lock, true);
+  }
+}
+
+bool SimMachine::build_step() {
+  std::unique_lock lock(mu_);
+  if (stopping_ || !can_build()) return false;
+  build_layer(lock, false);
+  return true;
+}
+
+void SimMachine::build_layer(std::unique_lock<std::mutex>& lock, bool take_time) {
+  {
     const std::uint32_t index = completed_;
     if (options_.error_at == static_cast<std::int64_t>(index) && !error_fired_) {
       error_fired_ = true;
@@ -445,7 +463,7 @@ void SimMachine::worker() {
       } catch (const std::exception& e) {
         enter_storage_fault(e);
       }
-      continue;
+      return;
     }
     const std::uint64_t gen = generation_;
     building_now_ = true;
@@ -461,13 +479,12 @@ void SimMachine::worker() {
       lock.lock();
       if (stopping_ || generation_ != gen) {
         building_now_ = false;
-        if (stopping_) return;
-        continue;
+        return;
       }
       if (failed) {
         building_now_ = false;
         enter_storage_fault(std::runtime_error(*failed));
-        continue;
+        return;
       }
       if (options_.power_loss_during == static_cast<std::int64_t>(index)) {
         std::fprintf(stderr, "cloudrp sim: power-loss-during=%u: dying in the middle of the layer\n", index);
@@ -475,12 +492,12 @@ void SimMachine::worker() {
         ::kill(::getpid(), SIGKILL);
       }
     }
-    wake_.wait_for(lock, std::chrono::milliseconds(options_.layer_time_ms),
-                   [&] { return stopping_ || generation_ != gen; });
+    if (take_time)
+      wake_.wait_for(lock, std::chrono::milliseconds(options_.layer_time_ms),
+                     [&] { return stopping_ || generation_ != gen; });
     if (stopping_ || generation_ != gen) {  // stopping, aborted, or a new job began
       building_now_ = false;
-      if (stopping_) return;
-      continue;
+      return;
     }
 
     const auto it = queue_.find(index);
@@ -505,10 +522,10 @@ void SimMachine::worker() {
     }
     lock.lock();
     building_now_ = false;
-    if (generation_ != gen) continue;  // aborted or replaced meanwhile: that job is gone
+    if (generation_ != gen) return;  // aborted or replaced meanwhile: that job is gone
     if (failed) {
       enter_storage_fault(std::runtime_error(*failed));
-      continue;
+      return;
     }
     ++completed_;
     queue_.erase(index);

@@ -58,6 +58,9 @@ struct SimOptions {
   // Largest layer payload taken, words (status register max_layer_words); at most
   // protocol::kMaxLayerWords. A smaller one plays a machine with less memory.
   std::uint32_t max_layer_words = protocol::kMaxLayerWords;
+  // false: no build thread; layers are built only by build_step() (fuzzing, tests that
+  // need every step in order).
+  bool build_thread = true;
   // Called (under the machine's lock) for every commit accepted (not for duplicates).
   std::function<void()> on_commit;
 };
@@ -93,6 +96,11 @@ class SimMachine final : public protocol::RegisterDevice {
   std::string panel_pause();
   std::string panel_resume();
 
+  // Without the build thread (SimOptions::build_thread false): build the next committed
+  // layer now, in the caller's thread, taking no scaled time; false if there was none to
+  // build (not building, or the layer not committed yet).
+  bool build_step();
+
   // Stop the worker (the destructor does it too).
   void stop();
 
@@ -127,6 +135,10 @@ class SimMachine final : public protocol::RegisterDevice {
   void hold(protocol::PauseCause why);  // enter paused for this reason
   void enter_storage_fault(const std::exception& e);
   void worker();
+  bool can_build() const;
+  // Builds layer completed_ (the lock held on entry and on return; released for the disk
+  // writes and, with take_time, the scaled build time).
+  void build_layer(std::unique_lock<std::mutex>& lock, bool take_time);
   void restore();
 
   const config::MachineProfile profile_;

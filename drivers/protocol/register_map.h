@@ -12,6 +12,17 @@
 //   0x0013..0x0027  job status                                                  read
 //   0x0028..0x002B  result of this connection's last command                    read
 //   0x002C          why the job is paused (since 1.1)                            read
+//   0x002D..0x0032  the state storage's id and the jobs begun on it (since 1.2)  read
+//                   store_id: random, non-zero, chosen when the machine's state storage
+//                   was made and kept with it (a machine whose state was wiped or replaced
+//                   has another); jobs_begun: how many begin_job of a new job it made
+//                   durable there. A begin_job the machine never made durable (it lost
+//                   power first) leaves both as they were: that is how a controller that
+//                   recorded them before its begin_job tells "never took it, built
+//                   nothing" from "lost its state" (docs/sending.md).
+// The owner token is never readable (since 1.2): registers 27..28 show its fingerprint
+// (owner_fingerprint()), 29..30 read 0. Every command and chunk that changes a job must
+// carry the token itself.
 //   0x0080..0x008F  command block: one write = one command                      write
 //   0x0100..0x017A  chunk window: one write = one chunk of a layer              write
 //
@@ -26,7 +37,7 @@
 namespace cloudrp::protocol {
 
 inline constexpr std::uint16_t kMagic = 0x5250;            // "RP"
-inline constexpr std::uint16_t kVersion = 0x0101;          // major << 8 | minor: 1.1
+inline constexpr std::uint16_t kVersion = 0x0102;          // major << 8 | minor: 1.2
 inline constexpr std::uint32_t kNone32 = 0xFFFFFFFFu;      // "no layer" in index registers
 inline constexpr std::uint16_t kMaxReadCount = 125;        // Modbus function 03 limit
 inline constexpr std::uint16_t kMaxWriteCount = 123;       // Modbus function 16 limit
@@ -50,7 +61,9 @@ inline constexpr std::uint16_t error_code = 18;       // MachineError, 0 none
 inline constexpr std::uint16_t last_committed = 19;   // u32 index, kNone32 if none
 inline constexpr std::uint16_t last_crc = 21;         // u32 CRC-32 of that layer
 inline constexpr std::uint16_t job_id = 23;           // u64, 0 if no job
-inline constexpr std::uint16_t owner = 27;            // u64 owner token of the job
+inline constexpr std::uint16_t owner_fingerprint = 27;  // u32 owner_fingerprint() of the job's
+                                                        // token (1.0, 1.1: 27..30 held the token)
+inline constexpr std::uint16_t reserved_29 = 29;      // 2 words, read as 0 (since 1.2)
 inline constexpr std::uint16_t layer_count = 31;      // u32 layers in the job
 inline constexpr std::uint16_t building = 33;         // u32 index being built, kNone32
 inline constexpr std::uint16_t queue_depth = 35;      // committed, not yet built
@@ -63,7 +76,10 @@ inline constexpr std::uint16_t result_detail = 41;    // u32, meaning per Result
 inline constexpr std::uint16_t result_opcode = 43;    // Opcode it answers (0: a chunk)
 // --- since 1.1 (a 1.0 machine answers exception 2: read only when version >= 0x0101) --
 inline constexpr std::uint16_t pause_cause = 44;      // PauseCause while paused, else 0
-inline constexpr std::uint16_t readable_end = 45;     // one past the last readable
+// --- since 1.2 (a 1.1 machine answers exception 2: read only when version >= 0x0102) --
+inline constexpr std::uint16_t store_id = 45;         // u64 the machine's state storage (below)
+inline constexpr std::uint16_t jobs_begun = 49;       // u32 jobs begun on that storage
+inline constexpr std::uint16_t readable_end = 51;     // one past the last readable
 inline constexpr std::uint16_t identity_count = 19;   // the fixed part: 0..18
 // --- write-only areas -----------------------------------------------------------------
 inline constexpr std::uint16_t command = 0x0080;      // command block
@@ -107,6 +123,31 @@ enum class PauseCause : std::uint16_t {
 // Protocol versions that carry register 44.
 inline bool has_pause_cause(std::uint16_t version) {
   return (version >> 8) > 1 || ((version >> 8) == 1 && (version & 0xFF) >= 1);
+}
+
+// Protocol versions whose registers 27..28 hold the owner's fingerprint, not its token
+// (1.0 and 1.1 machines show the token itself in 27..30: a client fingerprints it).
+inline bool has_owner_fingerprint(std::uint16_t version) {
+  return (version >> 8) > 1 || ((version >> 8) == 1 && (version & 0xFF) >= 2);
+}
+
+// Protocol versions with registers 45..50 (store_id, jobs_begun).
+inline bool has_store_id(std::uint16_t version) { return has_owner_fingerprint(version); }
+
+// What the machine shows of an owner token (registers 27..28, since 1.2): the high 32 bits
+// of a bijective 64-bit mix (MurmurHash3's fmix64) of it. Every fingerprint is shared by
+// 2^32 tokens, so reading it does not tell the token; a controller compares it with the
+// fingerprint of its own token to see whether the job is its own. 0 only when no job.
+inline std::uint32_t owner_fingerprint(std::uint64_t token) {
+  if (token == 0) return 0;
+  std::uint64_t h = token;
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  const auto fp = static_cast<std::uint32_t>(h >> 32);
+  return fp == 0 ? 1u : fp;
 }
 
 // Register 18.

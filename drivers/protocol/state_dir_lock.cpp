@@ -1,5 +1,7 @@
 #include "drivers/protocol/state_dir_lock.h"
 
+#include "drivers/protocol/durable_io.h"
+
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
@@ -29,9 +31,9 @@ std::string read_holder(int fd) {
 
 StateDirLock::StateDirLock(const std::filesystem::path& dir, const std::string& who)
     : path_(dir / "cloudrp.lock") {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the state directory: {}", dir.string(), ec.message()));
+  // A new state directory, durably: its entry in its parent survives a power cut too.
+  if (const DurableFailure f = create_directories_durably(dir))
+    throw std::runtime_error(fmt::format("cannot create the state directory: {}", f.message()));
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0)
     throw std::runtime_error(fmt::format("{}: cannot open the lock file: {}", path_.string(), std::strerror(errno)));

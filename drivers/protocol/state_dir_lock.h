@@ -1,7 +1,8 @@
 // state_dir_lock.h — one process at a time on a state directory (the controller's send
 // state, the simulated machine's store).
 //
-// StateDirLock(dir, who) creates dir if needed, opens (creating) dir/cloudrp.lock and
+// StateDirLock(dir, who) creates dir if needed (durably: fsync of each new directory and
+// of its parent, durable_io.h), opens (creating) dir/cloudrp.lock and
 // takes flock(LOCK_EX | LOCK_NB) on it, held until the object goes (or the process dies:
 // the kernel drops the lock, so a crash never leaves the directory locked). The holder
 // writes "PID WHO\n" into the file, for the message the next one gets. If another

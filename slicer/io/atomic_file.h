@@ -1,12 +1,17 @@
-// atomic_file.h — write a file completely or not at all.
+// atomic_file.h — write a file completely or not at all, durably.
 //
-// AtomicFile writes to "<path>.tmp-<pid>-<n>" in the same directory and renames it over
-// <path> on commit(). If commit() is never reached (an exception, a bad input found
-// half-way), the destructor removes the temporary: no half-written output is left.
+// AtomicFile writes to a temporary "<path>.<pid>.<random>.tmp" in the same directory,
+// created exclusively (O_CREAT | O_EXCL, mode 0644; a name that exists already, even a
+// dangling symlink, is never written through: another random name is tried), and on
+// commit() flushes it, fsyncs it, renames it over <path> and fsyncs the directory, so
+// that after a power cut <path> is either the old file or the whole new one. Every step is
+// checked: a failure throws FormatError naming <path> and the call, and the temporary goes.
+// If commit() is never reached (an exception, a bad input found half-way), the destructor
+// removes the temporary: no half-written output is left.
 //
 //   AtomicFile out(path);            // throws FormatError if the directory is not writable
 //   out.stream() << ...;
-//   out.commit();                    // flush, fsync, rename; throws FormatError on failure
+//   out.commit();                    // flush, fsync, rename, fsync dir; throws FormatError
 #pragma once
 
 #include <filesystem>
@@ -25,6 +30,7 @@ class AtomicFile {
   void commit();
 
   const std::filesystem::path& path() const { return path_; }
+  const std::filesystem::path& temporary() const { return tmp_; }
 
  private:
   std::filesystem::path path_;

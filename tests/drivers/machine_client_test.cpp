@@ -61,7 +61,7 @@ TEST(MachineClient, IdentifyReportsTheProfile) {
   MachineClient m(*rig.link);
   const MachineIdentity id = m.identify();
   EXPECT_EQ(id.magic, protocol::kMagic);
-  EXPECT_EQ(id.version, 0x0101);
+  EXPECT_EQ(id.version, 0x0102);
   EXPECT_FALSE(id.variable());
   EXPECT_EQ(id.min_thickness_um, 200u);
   EXPECT_EQ(id.max_thickness_um, 200u);
@@ -129,6 +129,61 @@ TEST(MachineClient, ReadsThePauseCauseWhereTheProtocolHasIt) {
   EXPECT_EQ(s.state, MachineState::paused);
   EXPECT_FALSE(s.pause_cause.has_value());
   EXPECT_FALSE(MachineClient(*link10).status().pause_cause.has_value());
+}
+
+// A protocol 1.1 machine: version 1.1, and registers 27..30 show the owner's token itself.
+class Version11 : public protocol::RegisterDevice {
+ public:
+  Version11(protocol::RegisterDevice& d, std::uint64_t token) : d_(d), token_(token) {}
+  protocol::ReadReply read(std::uint64_t c, std::uint16_t a, std::uint16_t n) override {
+    if (a + n > protocol::reg::store_id) return {protocol::DeviceException::illegal_data_address, {}};
+    auto r = d_.read(c, a, n);
+    std::uint16_t image[protocol::reg::readable_end] = {};
+    image[protocol::reg::version] = 0x0101;
+    protocol::put_u64(&image[protocol::reg::owner_fingerprint], token_);
+    for (std::uint16_t i = 0; i < r.values.size(); ++i) {
+      const int at = a + i;
+      if (at == protocol::reg::version || (at >= 27 && at <= 30)) r.values[i] = image[at];
+    }
+    return r;
+  }
+  protocol::DeviceException write(std::uint64_t c, std::uint16_t a,
+                                  std::span<const std::uint16_t> v) override {
+    return d_.write(c, a, v);
+  }
+
+ private:
+  protocol::RegisterDevice& d_;
+  std::uint64_t token_;
+};
+
+TEST(MachineClient, TheStatusShowsTheOwnersFingerprintNeverItsToken) {
+  Rig rig;
+  const std::uint64_t token = 0x5eed5eed12345678ull;
+  MachineClient m(*rig.link);
+  EXPECT_EQ(m.status().owner_fingerprint, 0u);  // no job
+  m.begin_job(0xABC, token, 3);
+  // Nothing the machine serves holds the token, in any 4 consecutive registers.
+  const auto w = rig.link->read_registers(0, protocol::reg::readable_end);
+  for (std::size_t i = 0; i + 4 <= w.size(); ++i) EXPECT_NE(protocol::get_u64(&w[i]), token) << "at " << i;
+  EXPECT_EQ(protocol::get_u32(&w[protocol::reg::owner_fingerprint]), protocol::owner_fingerprint(token));
+  EXPECT_EQ(protocol::get_u32(&w[protocol::reg::reserved_29]), 0u);
+  const MachineStatus s = m.status();
+  EXPECT_TRUE(s.owned_by(token));
+  EXPECT_FALSE(s.owned_by(token + 1));
+  EXPECT_FALSE(s.owned_by(0));
+  // A 1.1 machine shows the token; the client keeps only its fingerprint, the same way.
+  Version11 old(*rig.machine, token);
+  auto link11 = open_in_process_link(old, "old");
+  MachineClient c11(*link11);
+  EXPECT_EQ(c11.identify().version, 0x0101);
+  const MachineStatus s11 = c11.status();
+  EXPECT_EQ(s11.owner_fingerprint, protocol::owner_fingerprint(token));
+  EXPECT_TRUE(s11.owned_by(token));
+  EXPECT_FALSE(s11.owned_by(token ^ 1));
+  EXPECT_FALSE(s11.store_id.has_value());  // 1.2's registers are not read from it
+  EXPECT_TRUE(s.store_id.has_value());
+  EXPECT_EQ(s.jobs_begun, 1u);
 }
 
 TEST(MachineClient, BuildsAJobAndLogsEveryLayerOnce) {

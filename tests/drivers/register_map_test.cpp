@@ -21,14 +21,13 @@ TEST(RegisterMap, TheFixedPartIsWhereTheIssueSaysItIs) {
   EXPECT_EQ(reg::error_code, 18);
   EXPECT_EQ(reg::identity_count, 19);
   EXPECT_EQ(kMagic, 0x5250);
-  EXPECT_EQ(kVersion, 0x0101);  // 1.1: register 44 (pause cause) added, nothing moved
+  EXPECT_EQ(kVersion, 0x0102);  // 1.1: register 44 added; 1.2: 27..30 no longer the token
   EXPECT_EQ(static_cast<int>(MachineState::idle), 0);
 }
 
 TEST(RegisterMap, PauseCauseIsTheOneRegisterAddedIn1_1) {
   EXPECT_EQ(reg::pause_cause, 44);
   EXPECT_EQ(reg::pause_cause, reg::result_opcode + 1);  // right after the 1.0 block
-  EXPECT_EQ(reg::readable_end, reg::pause_cause + 1);
   EXPECT_EQ(static_cast<int>(PauseCause::none), 0);
   EXPECT_EQ(static_cast<int>(PauseCause::command), 1);
   EXPECT_EQ(static_cast<int>(PauseCause::panel), 2);
@@ -39,6 +38,37 @@ TEST(RegisterMap, PauseCauseIsTheOneRegisterAddedIn1_1) {
   EXPECT_TRUE(has_pause_cause(0x0105));
   EXPECT_TRUE(has_pause_cause(0x0200));
   EXPECT_FALSE(has_pause_cause(0x00FF));
+}
+
+TEST(RegisterMap, TheOwnerFingerprintTellsTokensApartWithoutGivingThemAway) {
+  EXPECT_EQ(reg::owner_fingerprint, 27);  // where 1.0 and 1.1 showed the token
+  EXPECT_EQ(reg::reserved_29, 29);
+  EXPECT_FALSE(has_owner_fingerprint(0x0100));
+  EXPECT_FALSE(has_owner_fingerprint(0x0101));
+  EXPECT_TRUE(has_owner_fingerprint(0x0102));
+  EXPECT_TRUE(has_owner_fingerprint(0x0200));
+  EXPECT_EQ(owner_fingerprint(0), 0u);  // 0: no job
+  // Deterministic, never 0 for a token, and different for nearby tokens.
+  std::set<std::uint32_t> seen;
+  for (std::uint64_t t = 1; t <= 4096; ++t) {
+    const std::uint32_t f = owner_fingerprint(t);
+    EXPECT_NE(f, 0u);
+    EXPECT_EQ(f, owner_fingerprint(t));
+    seen.insert(f);
+  }
+  EXPECT_EQ(seen.size(), 4096u);
+  // Not the token's own bits: neither half of the token shows through.
+  const std::uint64_t token = 0x1122334455667788ull;
+  EXPECT_NE(owner_fingerprint(token), 0x11223344u);
+  EXPECT_NE(owner_fingerprint(token), 0x55667788u);
+}
+
+TEST(RegisterMap, TheStoreIdAndJobsBegunAreTheRegistersAddedIn1_2) {
+  EXPECT_EQ(reg::store_id, reg::pause_cause + 1);  // right after the 1.1 block
+  EXPECT_EQ(reg::jobs_begun, reg::store_id + 4);
+  EXPECT_EQ(reg::readable_end, reg::jobs_begun + 2);
+  EXPECT_FALSE(has_store_id(0x0101));
+  EXPECT_TRUE(has_store_id(0x0102));
 }
 
 TEST(RegisterMap, WritesFitModbusLimits) {

@@ -48,7 +48,7 @@ TEST(SimMachine, ServesTheIdentityFromTheProfile) {
   const auto r = m.read(1, 0, reg::identity_count);
   ASSERT_EQ(r.exception, DeviceException::none);
   EXPECT_EQ(r.values[0], 0x5250);
-  EXPECT_EQ(r.values[1], 0x0101);
+  EXPECT_EQ(r.values[1], 0x0102);
   EXPECT_TRUE(r.values[2] & protocol::cap::variable_thickness);
   EXPECT_EQ(protocol::get_u32(&r.values[3]), 20u);
   EXPECT_EQ(protocol::get_u32(&r.values[5]), 1000u);
@@ -64,7 +64,7 @@ TEST(SimMachine, UnmappedAndWrongWayAccessGetsException2) {
   TempDir d;
   SimMachine m(variable(), opts(d));
   EXPECT_EQ(m.read(1, reg::readable_end, 1).exception, DeviceException::illegal_data_address);
-  EXPECT_EQ(m.read(1, 40, 10).exception, DeviceException::illegal_data_address);  // spans out
+  EXPECT_EQ(m.read(1, 45, 10).exception, DeviceException::illegal_data_address);  // spans out
   EXPECT_EQ(m.read(1, reg::command, 1).exception, DeviceException::illegal_data_address);
   EXPECT_EQ(m.read(1, 60000, 5).exception, DeviceException::illegal_data_address);
   EXPECT_EQ(m.read(1, 0, 0).exception, DeviceException::illegal_data_value);
@@ -115,6 +115,78 @@ TEST(SimMachine, ComesBackFromItsStateDirectory) {
   ASSERT_EQ(all.size(), 6u);
   for (std::size_t i = 0; i < all.size(); ++i)
     EXPECT_EQ(nlohmann::json::parse(all[i])["layer"], i);
+}
+
+// Every write that changes a job — each command, a chunk — carries the owner token and is
+// refused (not_owner) with another one, changing nothing; and no register shows the token.
+TEST(SimMachine, EveryJobChangingWriteNeedsTheOwnersTokenWhichNoRegisterShows) {
+  TempDir d;
+  SimMachine m(variable(), opts(d, 3600000));  // nothing is built during the test
+  const std::uint64_t token = 0x0123456789abcdefull, other = 0x0123456789abcdeeull;
+  const auto layers = ring_payloads(3, 0.1);
+  auto link = drivers::open_in_process_link(m);
+  drivers::MachineClient owner(*link);
+  owner.begin_job(42, token, 3);
+  owner.send_layer(0, layers[0]);
+  const auto image = [&] { return m.read(9, 0, reg::readable_end).values; };
+  const auto before = image();
+  for (std::size_t i = 0; i + 4 <= before.size(); ++i) EXPECT_NE(protocol::get_u64(&before[i]), token) << i;
+  EXPECT_EQ(protocol::get_u32(&before[reg::owner_fingerprint]), protocol::owner_fingerprint(token));
+
+  auto with = [](protocol::Opcode op, std::uint64_t tok, std::vector<std::uint16_t> tail) {
+    std::vector<std::uint16_t> w{static_cast<std::uint16_t>(op), 0, 0, 0, 0};
+    protocol::put_u64(&w[1], tok);
+    w.insert(w.end(), tail.begin(), tail.end());
+    return w;
+  };
+  const std::vector<std::uint16_t> words = protocol::encode_payload(layers[1]);
+  std::vector<std::uint16_t> commit_tail(6);
+  protocol::put_u32(&commit_tail[0], 1);
+  protocol::put_u32(&commit_tail[2], static_cast<std::uint32_t>(words.size()));
+  protocol::put_u32(&commit_tail[4], protocol::crc32_words(words));
+  std::vector<std::uint16_t> begin_same(6), begin_other(6);
+  protocol::put_u64(&begin_same[0], 42);
+  protocol::put_u32(&begin_same[4], 3);
+  protocol::put_u64(&begin_other[0], 43);
+  protocol::put_u32(&begin_other[4], 3);
+  const std::vector<std::vector<std::uint16_t>> commands{
+      with(protocol::Opcode::begin_job, other, begin_same),
+      with(protocol::Opcode::begin_job, other, begin_other),
+      with(protocol::Opcode::commit_layer, other, commit_tail),
+      with(protocol::Opcode::pause, other, {}),
+      with(protocol::Opcode::resume, other, {}),
+      with(protocol::Opcode::abort, other, {}),
+      with(protocol::Opcode::clear_fault, other, {})};
+  std::vector<std::uint16_t> chunk(protocol::kChunkHeader);
+  protocol::put_u64(&chunk[0], other);
+  protocol::put_u32(&chunk[4], 1);
+  chunk.insert(chunk.end(), words.begin(), words.begin() + 10);
+  const auto refused = [&](std::uint16_t address, const std::vector<std::uint16_t>& w) {
+    EXPECT_EQ(m.write(9, address, w), DeviceException::device_failure) << "opcode " << w[0];
+    EXPECT_EQ(m.read(9, reg::result_code, 1).values[0], static_cast<std::uint16_t>(protocol::Result::not_owner))
+        << "opcode " << w[0];
+  };
+  for (const bool paused : {false, true}) {
+    if (paused) owner.pause();
+    const auto held = image();
+    const SimMachine::Snapshot s0 = m.snapshot();
+    for (const auto& c : commands) refused(reg::command, c);
+    refused(reg::chunk, chunk);
+    const SimMachine::Snapshot s1 = m.snapshot();
+    EXPECT_EQ(s1.state, s0.state);
+    EXPECT_EQ(s1.committed, s0.committed);
+    EXPECT_EQ(s1.job_id, 42u);
+    EXPECT_EQ(s1.owner, token);
+    auto after = image();
+    auto again = held;
+    // Only this connection's result registers changed.
+    for (std::uint16_t r = reg::result_code; r <= reg::result_opcode; ++r) after[r] = again[r] = 0;
+    EXPECT_EQ(after, again);
+  }
+  // The owner's chunk was not disturbed by the intruder's: layer 1 goes through.
+  owner.resume();
+  owner.send_layer(1, layers[1]);
+  EXPECT_EQ(m.snapshot().committed, 2u);
 }
 
 std::uint16_t pause_register(SimMachine& m) {
@@ -266,7 +338,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   c.wait_for_completed(10, 30000);
   EXPECT_EQ(snapshot_inode(), before);  // ten commits and builds, no snapshot rewritten
   EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "build-starts.jsonl", "cloudrp.lock", "job-000000000000002a-1.journal",
-                                                   "machine.json"}));
+                                                   "machine.json", "store-id"}));
   // Every commit is in the journal with its payload: one record each.
   const auto bytes = read_file(d / "state" / "job-000000000000002a-1.journal");
   const ScannedJournal j = scan_journal(bytes);
@@ -278,7 +350,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   c.abort();
   c.begin_job(42, 7, 12);
   EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "build-starts.jsonl", "cloudrp.lock", "job-000000000000002a-2.journal",
-                                                   "machine.json"}));
+                                                   "machine.json", "store-id"}));
 }
 
 TEST(SimMachine, ATornJournalTailIsCutAndThatCommitNeverCounted) {
