@@ -1,22 +1,25 @@
 #!/usr/bin/env bash
-# Build the libFuzzer targets (fuzz/fuzz_*.cpp) with clang in build-fuzz/ and run each
-# for FUZZ_SECONDS on a copy of its seed corpus (fuzz/corpus/NAME/), then print, per
-# target: executions, exec/s, crashes (0 expected) and the corpus size at the end.
+# Build the libFuzzer targets (fuzz/fuzz_*.cpp) with clang in build-fuzz/ and run each,
+# one after the other, for FUZZ_SECONDS on a copy of its seed corpus (fuzz/corpus/NAME/),
+# then print, per target: executions, exec/s, crashes (0 expected), the corpus size at
+# the end, and libFuzzer's coverage figures (cov: edges, ft: features) at the end.
 # Crash inputs land in build-fuzz/artifacts/NAME/; exit status 1 if any target crashed.
 #
-#   bench/fuzz.sh                      # every target, 60 s each
-#   FUZZ_SECONDS=600 bench/fuzz.sh ply # one target (fuzz_ply), 10 minutes
+#   scripts/fuzz.sh                          # every target, 60 s each
+#   FUZZ_SECONDS=600 scripts/fuzz.sh ply     # one target (fuzz_ply), 10 minutes
+#   scripts/fuzz.sh 600 modbus_pdu sim_commands   # a first numeric argument: seconds
 #
 # Environment: FUZZ_SECONDS (60), FUZZ_MAX_LEN (16384 bytes), FUZZ_RSS_MB (2048: an
-# allocation beyond it counts as a crash), NICE (15), JOBS (2), FUZZ_NO_BUILD (set: skip the
+# allocation beyond it counts as a crash), NICE (10), JOBS (2), FUZZ_NO_BUILD (set: skip the
 # configure and build, e.g. when two runs share build-fuzz/ in parallel).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then FUZZ_SECONDS=$1; shift; fi
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 FUZZ_MAX_LEN=${FUZZ_MAX_LEN:-16384}
 FUZZ_RSS_MB=${FUZZ_RSS_MB:-2048}
-NICE=${NICE:-15}
+NICE=${NICE:-10}
 JOBS=${JOBS:-2}
 BUILD=build-fuzz
 
@@ -36,7 +39,7 @@ if [ -z "${FUZZ_NO_BUILD:-}" ]; then
 fi
 
 status=0
-printf '%-14s %12s %10s %8s %12s\n' target runs exec/s crashes corpus
+printf '%-18s %12s %8s %8s %8s %8s %8s\n' target runs exec/s crashes corpus cov ft
 for n in "${names[@]}"; do
   exe="$BUILD/fuzz/fuzz_$n"
   corpus="$BUILD/corpus/$n"
@@ -53,7 +56,12 @@ for n in "${names[@]}"; do
   crashes=$(find "$art" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' \
     -o -name 'oom-*' -o -name 'slow-unit-*' \) | wc -l)
   size=$(find "$corpus" -type f | wc -l)
-  printf '%-14s %12s %10s %8s %12s\n' "fuzz_$n" "${runs:-?}" "${rate:-?}" "$crashes" "$size"
+  # The last status line libFuzzer printed ("#N DONE cov: C ft: F corp: ...").
+  last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
+  cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
+  ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
+  printf '%-18s %12s %8s %8s %8s %8s %8s\n' "fuzz_$n" "${runs:-?}" "${rate:-?}" "$crashes" "$size" \
+    "${cov:-?}" "${ft:-?}"
   if [ "$crashes" -ne 0 ]; then
     status=1
     echo "  crash inputs in $art/ (log: $log)"
