@@ -6,8 +6,11 @@
 //
 // The stack a fixed-thickness machine of thickness T is sent by `cloudrp send`
 // (machine/resample_uniform.h): ceil(height / T) layers, each with the contours of the
-// job layer holding its mid-height. An empty first layer at the platform ($$LAYER/0)
-// is dropped first, as `send` does.
+// job layer holding its mid-height. The job's z values are read as `send` reads them
+// (machine/layer_reading.h): an empty first layer at the platform ($$LAYER/0) is dropped;
+// a vendor's file whose first layer lies at z = 0 with geometry gives slice heights, each
+// layer building from its z up to the next (the last by the common spacing); otherwise
+// each z is its layer's top. The reading used is printed (and in --json, "reading").
 //
 // With --cloud the cloud (read_cloud) is put in build coordinates (build_frame with the
 // build direction, default +z: the direction as a unit vector in cloud coordinates
@@ -35,7 +38,7 @@
 #include <vector>
 
 #include "app/command_registry.h"
-#include "machine/drop_platform_layer.h"
+#include "machine/layer_reading.h"
 #include "machine/resample_uniform.h"
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/error/layered_solid.h"
@@ -145,7 +148,7 @@ int run_resample(const ResampleOptions& o) {
       o.cloud.empty() ? std::nullopt : parse_direction(o.build_dir, &why);  // checked at parse time
 
   LayerStack job = read_cli(o.job);
-  machine::drop_platform_layer(job);
+  const machine::LayerReading reading = machine::apply_layer_reading(job);
   const machine::UniformStack u = machine::resample_uniform(job, o.thickness_mm);
   CliWriteOptions w;
   w.binary = o.binary;
@@ -154,10 +157,12 @@ int run_resample(const ResampleOptions& o) {
   nlohmann::json j = {{"job", o.job},
                       {"output", o.output},
                       {"thickness", o.thickness_mm},
+                      {"reading", reading.describe()},
                       {"input_layers", job.size()},
                       {"input_height", job.height()},
                       {"layers", u.stack.size()},
                       {"height", u.stack.height()}};
+  if (!o.json) fmt::print("reading: {}\n", reading.describe());
   if (!o.json)
     fmt::print("resampled {} layers ({:.3f} mm tall) into {} uniform {} mm layers ({:.3f} mm): {}\n",
                job.size(), job.height(), u.stack.size(), o.thickness_mm, u.stack.height(), o.output);
@@ -170,7 +175,7 @@ int run_resample(const ResampleOptions& o) {
   const CloudPoints pts = build_frame(cloud.points, *dir).apply(cloud.points);
   // The file as written (CLI stores float32): exactly what `send` will read and build.
   LayerStack written = read_cli(o.output);
-  machine::drop_platform_layer(written);
+  machine::apply_layer_reading(written);
   const StackError in = measure(o.job, job, pts, o.tol_mm);
   const StackError out = measure(o.output, written, pts, o.tol_mm);
 
