@@ -1,5 +1,10 @@
 #include "machine/journal.h"
 
+#include <cerrno>
+
+#include "drivers/protocol/durable_io.h"
+#include "slicer/io/format_error.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -203,4 +208,58 @@ TEST(Journal, AnAlteredRecordIsCaughtByItsCrc) {
   // The header is covered too: another owner token is damage, not a journal.
   altered("\"owner\":\"feedfacecafebeef\"", "\"owner\":\"feedfacecafebeee\"");
   EXPECT_THROW(read_journal(p), FormatError);
+}
+
+namespace {
+// Every sync of a path under `under` fails with EIO while it lives; the paths synced.
+struct FailSyncs {
+  std::vector<fs::path> synced;
+  explicit FailSyncs(fs::path under) {
+    cloudrp::protocol::inject_sync_failure_for_tests([this, under](const fs::path& p) {
+      synced.push_back(p);
+      return !under.empty() && p.string().rfind(under.string(), 0) == 0 ? EIO : 0;
+    });
+  }
+  ~FailSyncs() { cloudrp::protocol::inject_sync_failure_for_tests(nullptr); }
+};
+}  // namespace
+
+TEST(Journal, ANewStateDirectoryAndItsParentAreSyncedWithTheJournal) {
+  TempDir d;
+  FailSyncs spy{fs::path()};
+  const fs::path file = d.path / "new" / "state" / "send.journal";
+  Journal::create(file, header(3));
+  auto saw = [&](const fs::path& p) {
+    for (const auto& s : spy.synced)
+      if (fs::weakly_canonical(s) == fs::weakly_canonical(p)) return true;
+    return false;
+  };
+  EXPECT_TRUE(saw(d.path / "new" / "state"));  // the journal's directory, after the rename
+  EXPECT_TRUE(saw(d.path / "new"));            // the new directory's entry in its parent
+  EXPECT_TRUE(saw(d.path));
+}
+
+TEST(Journal, AFailedSyncStopsWithOneLineNamingTheJournal) {
+  TempDir d;
+  fs::create_directories(d.path);
+  const fs::path file = d.path / "send.journal";
+  {
+    FailSyncs fail(d.path);  // the temporary's fsync, then the directory's
+    try {
+      Journal::create(file, header(3));
+      FAIL() << "expected FormatError";
+    } catch (const cloudrp::FormatError& e) {
+      const std::string w = e.what();
+      EXPECT_EQ(w.find('\n'), std::string::npos) << w;
+      EXPECT_NE(w.find("fsync failed: Input/output error"), std::string::npos) << w;
+      EXPECT_NE(w.find(file.string()), std::string::npos) << w;
+    }
+    EXPECT_FALSE(fs::exists(file));  // nothing half made
+  }
+  Journal j = Journal::create(file, header(3));
+  {
+    FailSyncs fail(file);
+    EXPECT_THROW(j.confirm(0), cloudrp::FormatError);  // not durable: the caller must stop
+    EXPECT_THROW(j.note_begin(), cloudrp::FormatError);
+  }
 }

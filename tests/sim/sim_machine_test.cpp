@@ -19,6 +19,7 @@
 #include "drivers/in_process_link.h"
 #include "drivers/machine_client.h"
 #include "drivers/protocol/crc32.h"
+#include "drivers/protocol/durable_io.h"
 #include "sim/commit_journal.h"
 #include "tests/drivers/job_fixture.h"
 #include "tests/sim/sim_harness.h"
@@ -474,6 +475,40 @@ TEST(SimMachine, AnotherRunOfTheSameJobIdStartsAfresh) {
   EXPECT_FALSE(c.begin_job(42, 7, 2).resumed);
   EXPECT_EQ(c.status().layers_completed, 0u);
   EXPECT_FALSE(c.send_layer(0, layers[0]).duplicate);
+}
+
+}  // namespace
+}  // namespace cloudrp::sim
+
+namespace cloudrp::sim {
+namespace {
+
+// A sync of the state directory that fails stops the job: the command is refused
+// (storage), the machine goes into fault (storage failure) and says which file.
+TEST(SimMachine, AFailedSyncStopsTheJobWithAStorageFault) {
+  TempDir d;
+  SimMachine m(variable(), opts(d, 3600000));
+  auto link = drivers::open_in_process_link(m);
+  drivers::MachineClient c(*link);
+  const auto layers = ring_payloads(2, 0.1);
+  c.begin_job(42, 7, 2);
+  const fs::path journal = d / "state" / "job-000000000000002a-1.journal";
+  protocol::inject_sync_failure_for_tests([&](const fs::path& p) { return p == journal ? EIO : 0; });
+  ::testing::internal::CaptureStderr();
+  try {
+    c.send_layer(0, layers[0]);
+    ADD_FAILURE() << "the commit was acknowledged though its sync failed";
+  } catch (const drivers::DeviceError& e) {
+    EXPECT_EQ(e.result(), protocol::Result::storage);
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  protocol::inject_sync_failure_for_tests(nullptr);
+  EXPECT_NE(err.find(journal.string() + ": fdatasync failed: Input/output error"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  const auto s = c.status();
+  EXPECT_EQ(s.state, MachineState::fault);
+  EXPECT_EQ(s.error, protocol::MachineError::storage_failure);
+  EXPECT_FALSE(s.has_committed);  // the record was taken back: nothing acknowledged
 }
 
 }  // namespace
