@@ -13,11 +13,14 @@ set(CLOUDRP_FUZZ_SIM_LIBS cloudrp_sim cloudrp_protocol cloudrp_config nlohmann_j
 set(CLOUDRP_FUZZ_LIBS_fuzz_modbus_pdu ${CLOUDRP_FUZZ_SIM_LIBS})
 set(CLOUDRP_FUZZ_LIBS_fuzz_sim_commands ${CLOUDRP_FUZZ_SIM_LIBS})
 set(CLOUDRP_FUZZ_LIBS_fuzz_sim_journal ${CLOUDRP_FUZZ_SIM_LIBS})
-set(CLOUDRP_FUZZ_EXTRA_LIBS_fuzz_send_journal cloudrp_machine)
+# The send journal alone (not the whole machine room, which needs the whole slicer).
+set(CLOUDRP_FUZZ_LIBS_fuzz_send_journal cloudrp_protocol cloudrp_config nlohmann_json::nlohmann_json)
+set(CLOUDRP_FUZZ_SOURCES_fuzz_send_journal ${PROJECT_SOURCE_DIR}/machine/journal.cpp
+    ${PROJECT_SOURCE_DIR}/machine/job_id.cpp ${PROJECT_SOURCE_DIR}/slicer/io/format_error.cpp)
 file(GLOB CLOUDRP_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${CLOUDRP_FUZZ_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  add_executable(${name} ${src} ${CLOUDRP_FUZZ_SOURCES_${name}})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
