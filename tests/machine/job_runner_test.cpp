@@ -406,3 +406,54 @@ TEST(JobRunner, AJournalThatNeverBeganTheJobBeginsItOnResume) {
   EXPECT_EQ(r.outcome, RunResult::Outcome::done);
   EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
 }
+
+// The intent records the machine's state storage and jobs begun (protocol 1.2). A machine
+// that still shows both never made the begin durable (it lost power first): nothing of
+// the job was built, and it is begun. One that began another job since is refused.
+TEST(JobRunner, ABeginTheMachineNeverMadeDurableIsMadeAgain) {
+  Bench b;
+  auto m = b.machine("m");
+  auto link = drivers::open_in_process_link(*m);
+  const drivers::MachineStatus before = drivers::MachineClient(*link).status();
+  ASSERT_TRUE(before.store_id.has_value());
+  {
+    // As the first run left it: the intent on disk, then the power went before the
+    // machine made begin_job durable (it never acknowledged it).
+    Journal j = b.new_journal();
+    j.note_begin(before.store_id, before.jobs_begun);
+  }
+  Journal j = Journal::reopen(b.journal_file());
+  ASSERT_TRUE(j.state().begun);
+  EXPECT_EQ(j.state().intent_store, before.store_id);
+  std::vector<std::string> notices;
+  RunnerHooks h;
+  h.notice = [&](const std::string& s) { notices.push_back(s); };
+  EXPECT_EQ(run_job(*link, b.plan, j, quick(), h).outcome, RunResult::Outcome::done);
+  bool said = false;
+  for (const auto& n : notices) said = said || n.find("never took this job's begin") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(log_equals(b.log("m"), b.plan.layers));
+}
+
+TEST(JobRunner, AMachineThatBeganAnotherJobSinceTheIntentIsRefused) {
+  Bench b;
+  auto m = b.machine("m");
+  auto link = drivers::open_in_process_link(*m);
+  drivers::MachineClient other(*link);
+  const drivers::MachineStatus before = other.status();
+  {
+    Journal j = b.new_journal();
+    j.note_begin(before.store_id, before.jobs_begun);
+  }
+  // Another controller's job, begun and aborted since: jobs_begun moved on.
+  other.begin_job(0x999, 0x42, 1);
+  other.abort();
+  Journal j = Journal::reopen(b.journal_file());
+  try {
+    run_job(*link, b.plan, j, quick());
+    FAIL() << "expected JobError";
+  } catch (const JobError& e) {
+    EXPECT_EQ(e.kind(), JobError::Kind::inconsistent);
+  }
+  EXPECT_TRUE(b.log("m").empty());
+}

@@ -263,3 +263,29 @@ TEST(Journal, AFailedSyncStopsWithOneLineNamingTheJournal) {
     EXPECT_THROW(j.note_begin(), cloudrp::FormatError);
   }
 }
+
+// Found by fuzz_send_journal: a header whose "version" is a float beyond int's range was
+// converted to int (undefined behaviour; UBSan stops there), and a "confirmed": 1.5 was
+// read as layer 1. Every number in a journal is a whole number in range, or the record is
+// damaged.
+TEST(Journal, ANumberThatIsNotAWholeNumberInRangeIsDamage) {
+  TempDir d;
+  fs::create_directories(d.path);
+  const fs::path file = d.path / "j.journal";
+  const std::string header =
+      "{\"journal\":\"cloudrp-send\",\"version\":1,\"job_id\":\"1\",\"owner\":\"2\",\"layers\":3}\n";
+  for (const std::string& bad :
+       {std::string("{\"journal\":\"cloudrp-send\",\"version\":3.3e121,\"job_id\":\"1\",\"owner\":\"2\",\"layers\":3}\n"
+                    "{\"confirmed\":0}\n"),
+        std::string("{\"journal\":\"cloudrp-send\",\"version\":1,\"job_id\":\"1\",\"owner\":\"2\",\"layers\":1e300}\n"
+                    "{\"confirmed\":0}\n"),
+        header + "{\"confirmed\":1.5}\n{\"confirmed\":0}\n", header + "{\"confirmed\":-1}\n{\"confirmed\":0}\n",
+        header + "{\"confirmed\":1e300}\n{\"confirmed\":0}\n"}) {
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bad;
+    EXPECT_THROW(read_journal(file), cloudrp::FormatError) << bad;
+  }
+  // The fuzzer's input itself, kept in its corpus: a damaged header, not a crash.
+  const fs::path crash = fs::path(CLOUDRP_SOURCE_DIR) / "fuzz" / "corpus" / "send_journal" / "regress-float-version.journal";
+  ASSERT_TRUE(fs::exists(crash));
+  EXPECT_THROW(read_journal(crash), cloudrp::FormatError);
+}

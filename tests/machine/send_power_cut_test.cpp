@@ -19,7 +19,7 @@ using namespace cloudrp::machine::testing;
 
 namespace {
 
-constexpr int kShards = 4;
+constexpr int kShards = 6;
 constexpr std::size_t kLayers = 5;
 constexpr int kLayerMs = 2;
 

@@ -29,6 +29,20 @@ TEST(FaultPlan, ParsesEveryOption) {
   EXPECT_FALSE(parse_fault_plan({}).any());
 }
 
+TEST(FaultPlan, PowerCutAtAPointOrCounting) {
+  const FaultPlan at = parse_fault_plan({"power-cut=17"});
+  EXPECT_EQ(at.power_cut_at, 17u);
+  EXPECT_FALSE(at.power_cut_count);
+  EXPECT_TRUE(at.any());
+  EXPECT_EQ(at.describe(), "power-cut=17");
+  const FaultPlan count = parse_fault_plan({"power-cut=count"});
+  EXPECT_EQ(count.power_cut_at, 0u);
+  EXPECT_TRUE(count.power_cut_count);
+  EXPECT_EQ(count.describe(), "power-cut=count");
+  for (const char* bad : {"power-cut=0", "power-cut=", "power-cut=many", "power-cut=-3"})
+    EXPECT_THROW(parse_fault_plan({bad}), std::invalid_argument) << bad;
+}
+
 TEST(FaultPlan, RejectsBadOptionsNamingThem) {
   for (const char* bad : {"drop", "drop-after=", "drop-after=0", "busy-every=x", "error-at=-1",
                           "error-at=2:0", "corrupt-every=1.5", "stall-ms=0", "stall-ms=5@",

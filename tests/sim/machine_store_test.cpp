@@ -133,6 +133,32 @@ TEST(MachineStore, TheBuildLogMustAgreeWithTheCommits) {
   }
 }
 
+// Numbers in the state files are whole numbers in range, or the file is damaged: a
+// "layer": 1.5 was read as layer 1, and a float beyond the type's range was undefined
+// behaviour (the class of bug fuzz_send_journal found in the send journal).
+TEST(MachineStore, ANumberThatIsNotAWholeNumberInRangeIsDamage) {
+  for (const char* bad : {"1.5", "3.3e121", "-1", "4294967296"}) {
+    TempDir dir;
+    write_job(dir / "state", 3, 2);
+    const std::string log = read_text(dir / "state" / "build-log.jsonl");
+    const auto nl = log.find('\n');
+    std::string second = log.substr(nl + 1);
+    const auto at = second.find("\"layer\":1");
+    ASSERT_NE(at, std::string::npos) << second;
+    second.replace(at, 9, std::string("\"layer\":") + bad);
+    { std::ofstream(dir / "state" / "build-log.jsonl", std::ios::binary | std::ios::trunc)
+          << log.substr(0, nl + 1) << second; }
+    try {
+      sim::MachineStore store(dir / "state");
+      store.load();
+      ADD_FAILURE() << "\"layer\":" << bad << " was read as a layer";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("build-log.jsonl"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("\"layer\" is not a whole number"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(MachineStore, AStartedLayerWithoutItsBuildLineIsReported) {
   TempDir dir;
   const sim::StoredJob job = write_job(dir / "state", 3, 1);

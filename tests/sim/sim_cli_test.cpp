@@ -23,7 +23,7 @@ TEST(SimCli, HelpDocumentsEveryFault) {
   std::string out;
   ASSERT_EQ(run_command(exe() + " sim --help", &out), 0);
   for (const char* f : {"drop-after", "busy-every", "error-at", "corrupt-every", "stall-ms",
-                        "power-loss-at", "power-loss-during", "--ready-file", "--state-dir", "--layer-time-ms"})
+                        "power-loss-at", "power-loss-during", "power-cut=N", "power-cut=count", "--ready-file", "--state-dir", "--layer-time-ms"})
     EXPECT_NE(out.find(f), std::string::npos) << f;
 }
 

@@ -58,8 +58,8 @@ TEST(SimRobustness, UnmappedReadsGetExceptionReplies) {
   TempDir dir;
   SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
   auto link = drivers::open_link(sim.address(), {2000, 1});
-  // the first address past the readable block (45 since 1.1), a read running past it, ...
-  for (auto [addr, count] : {std::pair<int, int>{protocol::reg::readable_end, 1}, {40, 10}, {0x80, 1}, {0x100, 4}, {65000, 100}}) {
+  // the first address past the readable block (51 since 1.2), a read running past it, ...
+  for (auto [addr, count] : {std::pair<int, int>{protocol::reg::readable_end, 1}, {45, 10}, {0x80, 1}, {0x100, 4}, {65000, 100}}) {
     try {
       link->read_registers(static_cast<std::uint16_t>(addr), static_cast<std::uint16_t>(count));
       ADD_FAILURE() << addr;
