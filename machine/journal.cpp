@@ -8,10 +8,13 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "drivers/protocol/crc32.h"
+#include "drivers/protocol/durable_io.h"
 #include "machine/job_id.h"
 #include "slicer/io/format_error.h"
 
@@ -23,6 +26,40 @@ using nlohmann::json;
 constexpr std::size_t kMaxLayers = 100'000'000;
 
 constexpr int kVersion = 2;  // 2: every record carries "crc"; 1 (read only): none
+
+// A whole number of type T at j[key] (def if absent, with whole_or). nlohmann's get<T>() of
+// a float out of T's range is undefined behaviour and of 2.5 gives 2: neither passes here
+// (fuzz_send_journal found the first in a journal header's "version").
+template <class T>
+T whole(const json& j, const char* key) {
+  const json& v = j.at(key);
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())) return static_cast<T>(u);
+  } else if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if constexpr (std::is_signed_v<T>) {
+      if (i >= std::numeric_limits<T>::min() && i <= std::numeric_limits<T>::max()) return static_cast<T>(i);
+    } else {
+      if (i >= 0 && static_cast<std::uint64_t>(i) <= std::numeric_limits<T>::max()) return static_cast<T>(i);
+    }
+  }
+  throw std::invalid_argument(std::string("\"") + key + "\" is not a whole number in range");
+}
+
+template <class T>
+T whole_or(const json& j, const char* key, T def) {
+  return j.contains(key) ? whole<T>(j, key) : def;
+}
+
+// The record's "version", or -1 when it has none that is a whole number.
+int version_of(const json& j) {
+  try {
+    return j.is_object() ? whole_or<int>(j, "version", 0) : 0;
+  } catch (const std::invalid_argument&) {
+    return -1;
+  }
+}
 
 // CRC-32 of the record as dumped without its "crc" (nlohmann's objects keep their keys
 // sorted, so the dump is the same on reading back).
@@ -56,12 +93,12 @@ std::string header_line(const JournalHeader& h) {
 JournalHeader parse_header(const json& j) {
   if (!j.is_object() || j.value("journal", "") != "cloudrp-send")
     throw std::invalid_argument("not a cloudrp send journal");
-  const int version = j.value("version", 0);
+  const int version = whole_or<int>(j, "version", 0);
   if (version != 1 && version != kVersion) throw std::invalid_argument("unsupported journal version");
   JournalHeader h;
   h.job_id = from_hex(j.at("job_id").get<std::string>());
   h.owner = from_hex(j.at("owner").get<std::string>());
-  h.layer_count = j.at("layers").get<std::size_t>();
+  h.layer_count = whole<std::size_t>(j, "layers");
   if (h.layer_count > kMaxLayers) throw std::invalid_argument("layer count out of range");
   h.job_file = j.value("job", "");
   h.profile_file = j.value("profile", "");
@@ -73,7 +110,7 @@ JournalHeader parse_header(const json& j) {
 void apply_record(JournalState& s, const json& j) {
   if (!j.is_object()) throw std::invalid_argument("record is not an object");
   if (j.contains("confirmed")) {
-    const auto i = j.at("confirmed").get<std::size_t>();
+    const auto i = whole<std::size_t>(j, "confirmed");
     if (i >= s.header.layer_count) throw std::invalid_argument("confirmed layer out of range");
     if (!s.confirmed[i]) {
       s.confirmed[i] = true;
@@ -81,6 +118,10 @@ void apply_record(JournalState& s, const json& j) {
     }
   } else if (j.contains("intent")) {
     if (j.at("intent").get<std::string>() != "begin") throw std::invalid_argument("unknown intent");
+    if (!s.begun && j.contains("store")) {
+      s.intent_store = from_hex(j.at("store").get<std::string>());
+      s.intent_jobs_begun = whole<std::uint32_t>(j, "jobs_begun");
+    }
     s.begun = true;
   } else if (j.contains("end")) {
     const std::string e = j.at("end").get<std::string>();
@@ -106,7 +147,7 @@ std::pair<JournalState, std::size_t> parse(const std::filesystem::path& path,
       if (nl == std::string::npos) throw std::invalid_argument("no newline");  // torn
       json j = json::parse(line);
       if (line_no == 1) {
-        if (j.is_object() && j.value("version", 0) >= 2) {
+        if (version_of(j) >= 2) {
           unseal(j);
           s.sealed = true;
         }
@@ -150,12 +191,10 @@ std::string slurp(const std::filesystem::path& path) {
   return text;
 }
 
-void fsync_dir(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+// A failed sync stops the run: what the journal says must be on disk before the
+// controller acts on it.
+void check(const protocol::DurableFailure& f, const std::filesystem::path& journal) {
+  if (f) throw FormatError(journal, "cannot make the journal durable: " + f.message());
 }
 
 int open_append(const std::filesystem::path& path) {
@@ -182,9 +221,9 @@ JournalState read_journal(const std::filesystem::path& path) {
 
 Journal Journal::create(const std::filesystem::path& path, const JournalHeader& header) {
   if (header.layer_count > kMaxLayers) throw FormatError(path, "layer count out of range");
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw FormatError(path.parent_path(), "cannot create the state directory: " + ec.message());
+  if (path.has_parent_path())
+    if (const auto f = protocol::create_directories_durably(path.parent_path()))
+      throw FormatError(path.parent_path(), "cannot create the state directory: " + f.message());
   // A temporary of our own: unique name, created exclusively (mkostemp: O_CREAT|O_EXCL),
   // so no other process's file, and nothing a stale name points to, is ever written.
   std::string tmp_name = path.string() + ".new-XXXXXX";
@@ -193,15 +232,21 @@ Journal Journal::create(const std::filesystem::path& path, const JournalHeader& 
   if (wfd < 0) throw FormatError(path, std::string("cannot create a temporary file: ") + std::strerror(errno));
   const std::string line = header_line(header);
   const bool ok = ::fchmod(wfd, 0644) == 0 &&
-                  ::write(wfd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) &&
-                  ::fsync(wfd) == 0;
+                  ::write(wfd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  const int write_err = errno;
+  const protocol::DurableFailure synced = ok ? protocol::sync_file(wfd, tmp) : protocol::DurableFailure{};
   ::close(wfd);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (!ok || synced) {
+    ::unlink(tmp.c_str());
+    if (!ok) throw FormatError(path, std::string("cannot write the journal: ") + std::strerror(write_err));
+    check(synced, path);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
     throw FormatError(path, std::string("cannot write the journal: ") + std::strerror(err));
   }
-  fsync_dir(path.parent_path());
+  check(protocol::sync_directory(path.parent_path()), path);
   JournalState s;
   s.header = header;
   s.confirmed.assign(header.layer_count, false);
@@ -211,11 +256,20 @@ Journal Journal::create(const std::filesystem::path& path, const JournalHeader& 
 Journal Journal::reopen(const std::filesystem::path& path) {
   const std::string text = slurp(path);
   auto [state, good] = parse(path, text);
+  const int fd = open_append(path);
   if (good < text.size()) {
-    if (::truncate(path.c_str(), static_cast<off_t>(good)) != 0)
-      throw FormatError(path, std::string("cannot drop the torn last record: ") + std::strerror(errno));
+    if (::ftruncate(fd, static_cast<off_t>(good)) != 0) {
+      const int err = errno;
+      ::close(fd);
+      throw FormatError(path, std::string("cannot drop the torn last record: ") + std::strerror(err));
+    }
+    // The cut is on disk before anything is appended after it.
+    if (const auto f = protocol::sync_file(fd, path)) {
+      ::close(fd);
+      check(f, path);
+    }
   }
-  return Journal(path, open_append(path), std::move(state));
+  return Journal(path, fd, std::move(state));
 }
 
 Journal::Journal(std::filesystem::path path, int fd, JournalState state)
@@ -249,7 +303,7 @@ void Journal::append(const std::string& line) {
     if (n <= 0) throw FormatError(path_, std::string("cannot append: ") + std::strerror(errno));
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd_) != 0) throw FormatError(path_, std::string("fsync failed: ") + std::strerror(errno));
+  check(protocol::sync_file(fd_, path_), path_);
 }
 
 void Journal::confirm(std::size_t index) {
@@ -260,10 +314,17 @@ void Journal::confirm(std::size_t index) {
   ++state_.confirmed_count;
 }
 
-void Journal::note_begin() {
+void Journal::note_begin(std::optional<std::uint64_t> store, std::uint32_t jobs_begun) {
   if (state_.begun) return;
-  append(sealed({{"intent", "begin"}}));
+  json j = {{"intent", "begin"}};
+  if (store) {
+    j["store"] = to_hex(*store);
+    j["jobs_begun"] = jobs_begun;
+  }
+  append(sealed(std::move(j)));
   state_.begun = true;
+  state_.intent_store = store;
+  state_.intent_jobs_begun = store ? jobs_begun : 0;
 }
 
 void Journal::finish(JournalState::End end) {
