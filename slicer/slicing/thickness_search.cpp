@@ -337,11 +337,11 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   auto region = std::make_unique<RegionIndex>(c.contours);
   c.ok = judge(c.contours, *region);
   // A wall at the surface's mid-height crossing is not the best wall over a curved slab
-  // (a sphere's slab near its equator bulges past it): where a wall is what fails, move
-  // it the way the failure asks, by ε/4 then ε/2, and judge again.
-  // First each vertex to its own best place against the scanned surface's planes
-  // (wall_centring.h); then, if a wall still fails, the whole region moved.
-  // (Only where the miss is one such a move can make up.)
+  // (a sphere's slab near its equator bulges past it). Where the miss is one a move of
+  // ε/2 can make up, each vertex goes to its own best place against the scanned
+  // surface's planes (wall_centring.h) and the candidate is judged again; if a wall still
+  // fails, the unmoved region is moved as a whole the way the failure asks, by ε/4 then
+  // ε/2.
   if (!c.ok && p_.scan && !c.contours.empty() && miss <= 1.5 * p_.tol) {
     WallCentringParams wp;
     wp.max_move = 0.5 * p_.tol;
@@ -353,7 +353,10 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     if (p_.sliver_width > 0) centred = drop_slivers(centred, p_.sliver_width);
     if (!contour_problems(centred, 1).empty()) centred = separate_touching(centred);
     auto centred_region = std::make_unique<RegionIndex>(centred);
+    // What the unmoved walls' judgement found, kept for the moves below and the report.
     const int unmoved_direction = direction;
+    LayerSurfaceError unmoved_part = c.part;
+    std::vector<std::size_t> unmoved_pending = c.pending;
     const bool centred_ok = judge(centred, *centred_region);
     if (trace_) {
       const SurfacePatchError pe = c.part.all();
@@ -366,7 +369,9 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
       region = std::move(centred_region);
       c.ok = true;
     } else {
-      direction = unmoved_direction;  // what the unmoved walls asked, for the moves below
+      direction = unmoved_direction;
+      c.part = std::move(unmoved_part);
+      c.pending = std::move(unmoved_pending);
     }
   }
   if (!c.ok && direction != 0 && !c.contours.empty()) {
@@ -459,7 +464,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
     // which may hold what no thinner layer can. Near: within the reach of the probes
     // below — 4 rough thicknesses or 4ε, whichever is more. (A slab thicker than that
     // fails the band test several times over: its walls cannot hold. Judging the whole
-    // rest of a large part as one layer, on every layer that fails, was most of the
+    // rest of a large part as one layer, on every layer that fails, was a third of the
     // search's time on the cow.)
     const double reach = std::min(t_cap, std::max(4.0 * t_rough, 4.0 * p_.tol));
     const bool try_top = remaining <= std::min(p_.max_layer, reach);
