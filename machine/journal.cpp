@@ -15,6 +15,7 @@
 
 #include "drivers/protocol/crc32.h"
 #include "drivers/protocol/durable_io.h"
+#include "drivers/protocol/json_whole.h"
 #include "machine/job_id.h"
 #include "slicer/io/format_error.h"
 
@@ -27,35 +28,14 @@ constexpr std::size_t kMaxLayers = 100'000'000;
 
 constexpr int kVersion = 2;  // 2: every record carries "crc"; 1 (read only): none
 
-// A whole number of type T at j[key] (def if absent, with whole_or). nlohmann's get<T>() of
-// a float out of T's range is undefined behaviour and of 2.5 gives 2: neither passes here
-// (fuzz_send_journal found the first in a journal header's "version").
-template <class T>
-T whole(const json& j, const char* key) {
-  const json& v = j.at(key);
-  if (v.is_number_unsigned()) {
-    const auto u = v.get<std::uint64_t>();
-    if (u <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())) return static_cast<T>(u);
-  } else if (v.is_number_integer()) {
-    const auto i = v.get<std::int64_t>();
-    if constexpr (std::is_signed_v<T>) {
-      if (i >= std::numeric_limits<T>::min() && i <= std::numeric_limits<T>::max()) return static_cast<T>(i);
-    } else {
-      if (i >= 0 && static_cast<std::uint64_t>(i) <= std::numeric_limits<T>::max()) return static_cast<T>(i);
-    }
-  }
-  throw std::invalid_argument(std::string("\"") + key + "\" is not a whole number in range");
-}
-
-template <class T>
-T whole_or(const json& j, const char* key, T def) {
-  return j.contains(key) ? whole<T>(j, key) : def;
-}
+// Numbers of a record: whole and in range, or the record is damaged (json_whole.h).
+using protocol::json_whole;
+using protocol::json_whole_or;
 
 // The record's "version", or -1 when it has none that is a whole number.
 int version_of(const json& j) {
   try {
-    return j.is_object() ? whole_or<int>(j, "version", 0) : 0;
+    return j.is_object() ? json_whole_or<int>(j, "version", 0) : 0;
   } catch (const std::invalid_argument&) {
     return -1;
   }
@@ -93,12 +73,12 @@ std::string header_line(const JournalHeader& h) {
 JournalHeader parse_header(const json& j) {
   if (!j.is_object() || j.value("journal", "") != "cloudrp-send")
     throw std::invalid_argument("not a cloudrp send journal");
-  const int version = whole_or<int>(j, "version", 0);
+  const int version = json_whole_or<int>(j, "version", 0);
   if (version != 1 && version != kVersion) throw std::invalid_argument("unsupported journal version");
   JournalHeader h;
   h.job_id = from_hex(j.at("job_id").get<std::string>());
   h.owner = from_hex(j.at("owner").get<std::string>());
-  h.layer_count = whole<std::size_t>(j, "layers");
+  h.layer_count = json_whole<std::size_t>(j, "layers");
   if (h.layer_count > kMaxLayers) throw std::invalid_argument("layer count out of range");
   h.job_file = j.value("job", "");
   h.profile_file = j.value("profile", "");
@@ -110,7 +90,7 @@ JournalHeader parse_header(const json& j) {
 void apply_record(JournalState& s, const json& j) {
   if (!j.is_object()) throw std::invalid_argument("record is not an object");
   if (j.contains("confirmed")) {
-    const auto i = whole<std::size_t>(j, "confirmed");
+    const auto i = json_whole<std::size_t>(j, "confirmed");
     if (i >= s.header.layer_count) throw std::invalid_argument("confirmed layer out of range");
     if (!s.confirmed[i]) {
       s.confirmed[i] = true;
@@ -120,7 +100,7 @@ void apply_record(JournalState& s, const json& j) {
     if (j.at("intent").get<std::string>() != "begin") throw std::invalid_argument("unknown intent");
     if (!s.begun && j.contains("store")) {
       s.intent_store = from_hex(j.at("store").get<std::string>());
-      s.intent_jobs_begun = whole<std::uint32_t>(j, "jobs_begun");
+      s.intent_jobs_begun = json_whole<std::uint32_t>(j, "jobs_begun");
     }
     s.begun = true;
   } else if (j.contains("end")) {

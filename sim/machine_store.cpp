@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "drivers/protocol/durable_io.h"
+#include "drivers/protocol/json_whole.h"
 #include "sim/store_disk.h"
 
 namespace cloudrp::sim {
@@ -31,30 +32,9 @@ namespace {
 
 std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
-// A whole number of type T at j[key] (def if absent, with whole_or). nlohmann's get<T>() of
-// a float out of T's range is undefined behaviour and of 2.5 gives 2: neither passes here
-// (fuzz_send_journal found the first in a journal header's "version").
-template <class T>
-T whole(const json& j, const char* key) {
-  const json& v = j.at(key);
-  if (v.is_number_unsigned()) {
-    const auto u = v.get<std::uint64_t>();
-    if (u <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())) return static_cast<T>(u);
-  } else if (v.is_number_integer()) {
-    const auto i = v.get<std::int64_t>();
-    if constexpr (std::is_signed_v<T>) {
-      if (i >= std::numeric_limits<T>::min() && i <= std::numeric_limits<T>::max()) return static_cast<T>(i);
-    } else {
-      if (i >= 0 && static_cast<std::uint64_t>(i) <= std::numeric_limits<T>::max()) return static_cast<T>(i);
-    }
-  }
-  throw std::invalid_argument(std::string("\"") + key + "\" is not a whole number in range");
-}
-
-template <class T>
-T whole_or(const json& j, const char* key, T def) {
-  return j.contains(key) ? whole<T>(j, key) : def;
-}
+// Numbers of a record: whole and in range, or the record is damaged (json_whole.h).
+using protocol::json_whole;
+using protocol::json_whole_or;
 
 
 std::uint64_t parse_hex64(const json& j) {
@@ -244,10 +224,10 @@ LoadedState MachineStore::load() {
         StoredJob job;
         job.id = parse_hex64(jj.at("id"));
         job.owner = parse_hex64(jj.at("owner"));
-        job.layer_count = whole<std::uint32_t>(jj, "layer_count");
-        job.run = whole<std::uint32_t>(jj, "run");
+        job.layer_count = json_whole<std::uint32_t>(jj, "layer_count");
+        job.run = json_whole<std::uint32_t>(jj, "run");
         job.state = state_from(jj.at("state").get<std::string>(), mfile);
-        job.error = static_cast<protocol::MachineError>(whole<std::uint16_t>(jj, "error"));
+        job.error = static_cast<protocol::MachineError>(json_whole<std::uint16_t>(jj, "error"));
         job.pause_cause = pause_from(jj.value("pause", std::string("none")), mfile);
         st.job = job;
       }
@@ -265,8 +245,8 @@ LoadedState MachineStore::load() {
   const std::string id = hex64(st.job->id);
   try {
     for (const json& s : starts)
-      if (s.value("job", "") == id && whole_or<std::uint32_t>(s, "run", 0) == st.job->run) {
-        const auto layer = whole<std::uint32_t>(s, "layer");
+      if (s.value("job", "") == id && json_whole_or<std::uint32_t>(s, "run", 0) == st.job->run) {
+        const auto layer = json_whole<std::uint32_t>(s, "layer");
         if (!st.started || layer > *st.started) st.started = layer;
       }
   } catch (const std::exception& e) {
@@ -274,15 +254,15 @@ LoadedState MachineStore::load() {
   }
   try {
     for (const json& b : built) {
-      if (b.value("job", "") != id || whole_or<std::uint32_t>(b, "run", 0) != st.job->run) continue;
+      if (b.value("job", "") != id || json_whole_or<std::uint32_t>(b, "run", 0) != st.job->run) continue;
       BuildRecord r;
-      r.layer = whole<std::uint32_t>(b, "layer");
+      r.layer = json_whole<std::uint32_t>(b, "layer");
       r.z_mm = b.at("z").get<double>();
       r.thickness_mm = b.at("thickness").get<double>();
-      r.loops = whole<std::size_t>(b, "loops");
-      r.vertices = whole<std::size_t>(b, "vertices");
-      r.crc = whole<std::uint32_t>(b, "crc");
-      r.z_nm = whole<std::int32_t>(b, "z_nm");
+      r.loops = json_whole<std::size_t>(b, "loops");
+      r.vertices = json_whole<std::size_t>(b, "vertices");
+      r.crc = json_whole<std::uint32_t>(b, "crc");
+      r.z_nm = json_whole<std::int32_t>(b, "z_nm");
       if (r.layer != st.built.size())
         fail(lfile, fmt::format("layer {} logged out of order (expected {})", r.layer,
                                 st.built.size()));
