@@ -3,6 +3,8 @@
 #include "drivers/protocol/state_dir_lock.h"
 
 #include <gtest/gtest.h>
+
+#include "tests/support/temp_dir.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,20 +16,11 @@ using namespace cloudrp::protocol;
 namespace fs = std::filesystem;
 
 namespace {
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("cloudrp-lock-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using cloudrp::test::TempDir;
 }  // namespace
 
 TEST(StateDirLock, ASecondHolderIsRefusedAtOnceNamingTheFirstsPid) {
-  TempDir d;
+  TempDir d("lock");
   int ready[2];
   ASSERT_EQ(::pipe(ready), 0);
   const pid_t child = ::fork();
@@ -61,7 +54,7 @@ TEST(StateDirLock, ASecondHolderIsRefusedAtOnceNamingTheFirstsPid) {
 TEST(StateDirLock, TwoHoldersInOneProcessConflictToo) {
   // flock locks belong to the open file: a second SimMachine or send in one process (the
   // tests run many) is refused like one in another process.
-  TempDir d;
+  TempDir d("lock");
   StateDirLock first(d.path, "first");
   EXPECT_THROW(StateDirLock second(d.path, "second"), StateDirBusy);
 }

@@ -6,6 +6,8 @@
 #include "slicer/io/format_error.h"
 
 #include <gtest/gtest.h>
+
+#include "tests/support/temp_dir.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -21,16 +23,7 @@ using namespace cloudrp::machine;
 namespace fs = std::filesystem;
 
 namespace {
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() /
-           ("cloudrp-journal-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using cloudrp::test::TempDir;
 JournalHeader header(std::size_t n) {
   return {0x1234abcd5678ef90ull, 0xfeedfacecafebeefull, n, "part.cli", "p.yaml", "sim"};
 }
@@ -43,7 +36,7 @@ std::string text_of(const fs::path& p) {
 }  // namespace
 
 TEST(Journal, RecordsConfirmationsAndReadsThemBack) {
-  TempDir d;
+  TempDir d("journal");
   const fs::path p = journal_path(d.path / "state", 0x1234abcd5678ef90ull);
   {
     Journal j = Journal::create(p, header(10));
@@ -62,7 +55,7 @@ TEST(Journal, RecordsConfirmationsAndReadsThemBack) {
 }
 
 TEST(Journal, TornLastLineIsDroppedAndTruncatedOnReopen) {
-  TempDir d;
+  TempDir d("journal");
   const fs::path p = d.path / "j.journal";
   {
     Journal j = Journal::create(p, header(5));
@@ -89,7 +82,7 @@ TEST(Journal, TornLastLineIsDroppedAndTruncatedOnReopen) {
 }
 
 TEST(Journal, GarbageOnTheLastCompleteLineCountsAsTorn) {
-  TempDir d;
+  TempDir d("journal");
   const fs::path p = d.path / "j.journal";
   { Journal::create(p, header(3)).confirm(0); }
   { std::ofstream(p, std::ios::app | std::ios::binary) << std::string(7, '\0') << "\n"; }
@@ -99,7 +92,7 @@ TEST(Journal, GarbageOnTheLastCompleteLineCountsAsTorn) {
 }
 
 TEST(Journal, DamageBeforeTheLastLineIsAnError) {
-  TempDir d;
+  TempDir d("journal");
   const fs::path p = d.path / "j.journal";
   { Journal::create(p, header(3)).confirm(0); }
   { std::ofstream(p, std::ios::app | std::ios::binary) << "nonsense\n{\"confirmed\":1}\n"; }
@@ -112,7 +105,7 @@ TEST(Journal, DamageBeforeTheLastLineIsAnError) {
 }
 
 TEST(Journal, OutOfRangeIndexIsRefused) {
-  TempDir d;
+  TempDir d("journal");
   Journal j = Journal::create(d.path / "j.journal", header(3));
   EXPECT_THROW(j.confirm(3), std::out_of_range);
   { std::ofstream(d.path / "k.journal") << "{\"journal\":\"cloudrp-send\",\"version\":1,\"job_id\":\"1\","
@@ -121,7 +114,7 @@ TEST(Journal, OutOfRangeIndexIsRefused) {
 }
 
 TEST(Journal, CreateReplacesAnOldJournal) {
-  TempDir d;
+  TempDir d("journal");
   const fs::path p = d.path / "j.journal";
   {
     Journal j = Journal::create(p, header(3));
@@ -151,7 +144,7 @@ TEST(JobId, SameContentSameIdAnyChangeAnother) {
 TEST(Journal, CreateNeverWritesThroughAStaleTemporaryName) {
   // A file at the old fixed temporary name (another controller's, or a link left there)
   // is neither truncated nor written: create() makes a temporary of its own.
-  TempDir d;
+  TempDir d("journal");
   const auto path = machine::journal_path(d.path, 0x1234);
   std::filesystem::create_directories(d.path);
   const auto victim = d.path / "precious.txt";
@@ -176,7 +169,7 @@ TEST(Journal, CreateNeverWritesThroughAStaleTemporaryName) {
 TEST(Journal, AnAlteredRecordIsCaughtByItsCrc) {
   // A record that still parses, with a plausible index, but not what was written: before
   // the last line it is damage (an error naming the line), as the last line a torn tail.
-  TempDir d;
+  TempDir d("journal");
   const fs::path p = d.path / "j.journal";
   {
     Journal j = Journal::create(p, header(5));
@@ -225,7 +218,7 @@ struct FailSyncs {
 }  // namespace
 
 TEST(Journal, ANewStateDirectoryAndItsParentAreSyncedWithTheJournal) {
-  TempDir d;
+  TempDir d("journal");
   FailSyncs spy{fs::path()};
   const fs::path file = d.path / "new" / "state" / "send.journal";
   Journal::create(file, header(3));
@@ -240,7 +233,7 @@ TEST(Journal, ANewStateDirectoryAndItsParentAreSyncedWithTheJournal) {
 }
 
 TEST(Journal, AFailedSyncStopsWithOneLineNamingTheJournal) {
-  TempDir d;
+  TempDir d("journal");
   fs::create_directories(d.path);
   const fs::path file = d.path / "send.journal";
   {
@@ -269,7 +262,7 @@ TEST(Journal, AFailedSyncStopsWithOneLineNamingTheJournal) {
 // read as layer 1. Every number in a journal is a whole number in range, or the record is
 // damaged.
 TEST(Journal, ANumberThatIsNotAWholeNumberInRangeIsDamage) {
-  TempDir d;
+  TempDir d("journal");
   fs::create_directories(d.path);
   const fs::path file = d.path / "j.journal";
   const std::string header =

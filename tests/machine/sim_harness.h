@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "slicer/layers/layer_stack.h"
+#include "tests/support/temp_dir.h"
 
 namespace cloudrp::machine::testing {
 
@@ -41,19 +42,7 @@ inline std::chrono::milliseconds scaled(std::chrono::milliseconds d) {
   return std::chrono::milliseconds(static_cast<long>(static_cast<double>(d.count()) * time_scale()));
 }
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    std::string t = (fs::temp_directory_path() / ("cloudrp-" + tag + "-XXXXXX")).string();
-    if (::mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    if (std::getenv("CLOUDRP_KEEP_TEST_DIRS")) return;
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using cloudrp::test::TempDir;  // tests/support/temp_dir.h
 
 inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + scaled(timeout);
