@@ -18,9 +18,10 @@
 //     judged again; if a wall still fails, the unmoved walls are moved as a whole toward
 //     the surface (ε/4, ε/2) and judged again.
 //     Starting from the rough thickness (or the last layer's, if thicker), grow while
-//     the layer holds (when even the minimum fails, thicker slabs are probed ×4 apart:
-//     thinner is not always easier for the part's own surface), then narrow the bracket between the thickest
-//     that held and the thinnest that failed to `precision`. Candidates are judged two at
+//     the layer holds (when even the minimum fails, thicker slabs are probed ×4 apart,
+//     up to 4 rough thicknesses or 4ε: thinner is not always easier for the part's own
+//     surface), then narrow the bracket between the thickest that held and the thinnest
+//     that failed to `precision`. Candidates are judged two at
 //     a time, in parallel — the same two whatever the thread count, so the result does
 //     not depend on it.
 //     The thesis restricted the band width to 0.7–0.9 ε so its polygons would converge;
@@ -29,7 +30,9 @@
 //  within ε below it, are *pending*: whether the next layer leaves them under a cap
 //  (A_k XOR A_k+1) or near its wall is known only once the next layer is built, so the
 //  next layer's search must hold them too. If no thickness of the next layer can,
-//  the search backtracks once: the layer is re-sized strictly (no pending points).
+//  the search backtracks: the layer is re-sized strictly (no pending points), and if
+//  the next layer still fails at its bottom cap, thinner (×0.7, twice); if none of
+//  those helps, the first re-size stands.
 //  If no thickness down to the minimum holds, the minimum is taken and the layer is
 //  flagged (within_tol = false): the report shows it, nothing hides it.
 //
