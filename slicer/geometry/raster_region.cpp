@@ -54,8 +54,7 @@ class Bitmap {
 
 std::vector<Loop2d> raster_region(const std::vector<Eigen::Vector2d>& pts, double cell,
                                   int close_cells) {
-  std::vector<Loop2d> loops;
-  if (pts.empty() || !(cell > 0)) return loops;
+  if (pts.empty() || !(cell > 0)) return {};
   Eigen::Vector2d lo = pts[0], hi = pts[0];
   for (const auto& p : pts) {
     lo = lo.cwiseMin(p);
@@ -78,6 +77,24 @@ std::vector<Loop2d> raster_region(const std::vector<Eigen::Vector2d>& pts, doubl
     bm.set(std::clamp(x, 0, nx - 1), std::clamp(y, 0, ny - 1), true);
   }
   if (close_cells > 0) bm = bm.morph(close_cells, true).morph(close_cells, false);
+  CellGrid grid{nx, ny, origin, cell, std::vector<std::uint8_t>(static_cast<std::size_t>(nx) * ny, 0)};
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) grid.on[static_cast<std::size_t>(y) * nx + x] = bm.at(x, y);
+  return trace_cells(std::move(grid));
+}
+
+std::vector<Loop2d> trace_cells(CellGrid grid) {
+  std::vector<Loop2d> loops;
+  const int nx = grid.nx, ny = grid.ny;
+  const double cell = grid.cell;
+  const Eigen::Vector2d origin = grid.origin;
+  struct View {
+    CellGrid& g;
+    bool at(int x, int y) const {
+      return x >= 0 && y >= 0 && x < g.nx && y < g.ny && g.on[static_cast<std::size_t>(y) * g.nx + x];
+    }
+    void set(int x, int y, bool v) { g.on[static_cast<std::size_t>(y) * g.nx + x] = v; }
+  } bm{grid};
   // No two cells may meet at a corner only (a 2×2 checkerboard): fill one of the empty
   // pair, so that neither the region nor its holes touch themselves at a vertex.
   for (int y = 0; y + 1 < ny; ++y)

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "slicer/geometry/clean_contours.h"
@@ -22,5 +23,18 @@ namespace cloudrp {
 
 std::vector<Loop2d> raster_region(const std::vector<Eigen::Vector2d>& points, double cell_mm,
                                   int close_cells = 1);
+
+// A grid of cells, row-major (cell (x, y) covers origin + [x, x+1)·cell × [y, y+1)·cell).
+struct CellGrid {
+  int nx = 0, ny = 0;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // mm
+  double cell = 0.0;                                 // mm
+  std::vector<std::uint8_t> on;                      // nx·ny, non-zero: marked
+};
+
+// The boundary of the marked cells of a grid, traced and simplified as raster_region
+// does (the same loops raster_region gives for the cells it marks). The grid's border
+// cells should be unmarked.
+std::vector<Loop2d> trace_cells(CellGrid grid);
 
 }  // namespace cloudrp

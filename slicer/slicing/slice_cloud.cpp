@@ -111,6 +111,7 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.scan = &scan;
   tp.slope_shift = shift;
   tp.sliver_width = 0.5 * params.tol;
+  tp.band_walls = true;
 
   t0 = std::chrono::steady_clock::now();
   ThicknessSearch search(sorted, std::move(flat), tp, 0.0);

@@ -2,6 +2,7 @@
 
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/geometry/region_ops.h"
+#include "slicer/slicing/band_walls.h"
 #include "slicer/slicing/wall_centring.h"
 
 #include <fmt/format.h>
@@ -289,13 +290,21 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     if (!walls.empty() || slab.fit.empty()) break;
   }
   c.points = slab.points;
-  const RegionIndex wall_region(walls);
-  const CapDemands caps = cap_demands(slab, c.top, zt, {zt, &wall_region});
-  c.contours = caps.inside.empty() && caps.outside.empty() ? walls
-                                                           : add_cap_regions(walls, caps, p_.contour);
-  if (!contour_problems(c.contours, 1).empty()) c.contours = separate_touching(c.contours);
-  c.contours = fill_enclosed_holes(c.contours, zt, c.top);
-  if (p_.sliver_width > 0) c.contours = drop_slivers(c.contours, p_.sliver_width);
+  // The layer's region from its walls: the caps' demands, touching pieces parted,
+  // enclosed gaps filled, slivers dropped.
+  auto region_from_walls = [&](const Paths& wall_loops, CapDemands* demands) {
+    const RegionIndex wall_region(wall_loops);
+    *demands = cap_demands(slab, c.top, zt, {zt, &wall_region});
+    Paths out = demands->inside.empty() && demands->outside.empty()
+                    ? wall_loops
+                    : add_cap_regions(wall_loops, *demands, p_.contour);
+    if (!contour_problems(out, 1).empty()) out = separate_touching(out);
+    out = fill_enclosed_holes(out, zt, c.top);
+    if (p_.sliver_width > 0) out = drop_slivers(out, p_.sliver_width);
+    return out;
+  };
+  CapDemands caps;
+  c.contours = region_from_walls(walls, &caps);
   // A slab that holds points holds material: a layer left empty between two others
   // would leave a gap in the solid (a floating tip above it) even where every point is
   // near some cap. Only the top layer may end up empty (slice_cloud drops it).
@@ -336,6 +345,62 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   };
   auto region = std::make_unique<RegionIndex>(c.contours);
   c.ok = judge(c.contours, *region);
+  // The second reading of the same wall points (band_walls.h): the region their band
+  // encloses, for a scan whose loops the ordering broke or rounded (a crease). Tried
+  // where the layer is down to the minimum thickness (where the search would otherwise
+  // give up) and the first reading misses by at most 1.5ε (a wall read better can make
+  // that up): the reading costs raster passes over the slab's extent, too much for
+  // every candidate. Kept if it holds, or if it misses by less (the moves below then
+  // start from it).
+  if (!c.ok && p_.scan && p_.band_walls && slab.fit.size() >= 8 && miss <= 1.5 * p_.tol &&
+      c.t <= 1.5 * p_.min_layer) {
+    const std::array<double, 4> window{z_, zt, hp.reach_below, hp.reach_above};
+    Paths band;
+    bool cached = false;
+    {
+      std::lock_guard<std::mutex> lock(band_mutex_);
+      auto it = band_cache_.find(window);
+      if (it != band_cache_.end()) {
+        band = it->second;
+        cached = true;
+      }
+    }
+    if (!cached) {
+      BandWallsParams bp;
+      bp.tol = p_.tol;
+      band = band_walls(slab.fit, bp);
+      std::lock_guard<std::mutex> lock(band_mutex_);
+      if (band_cache_.size() > 256) band_cache_.clear();  // the search moves on upwards
+      band_cache_.emplace(window, band);
+    }
+    if (!band.empty()) {
+      CapDemands band_caps;
+      Paths band_region = region_from_walls(band, &band_caps);
+      auto band_index = std::make_unique<RegionIndex>(band_region);
+      const int first_direction = direction;
+      const double first_miss = miss;
+      LayerSurfaceError first_part = c.part;
+      std::vector<std::size_t> first_pending = c.pending;
+      const std::size_t first_failed_at = failed_at;
+      const bool band_ok = judge(band_region, *band_index);
+      if (trace_)
+        std::fprintf(stderr, "    band t=%.4f loops=%zu -> %s miss %.4f (first %.4f)\n", c.t, band_region.size(),
+                     band_ok ? "holds" : "fails", band_ok ? 0.0 : miss, first_miss);
+      if (band_ok || miss < first_miss) {
+        c.contours = std::move(band_region);
+        region = std::move(band_index);
+        walls = std::move(band);
+        caps = std::move(band_caps);
+        c.ok = band_ok;
+      } else {
+        direction = first_direction;
+        miss = first_miss;
+        c.part = std::move(first_part);
+        c.pending = std::move(first_pending);
+        failed_at = first_failed_at;
+      }
+    }
+  }
   // A wall at the surface's mid-height crossing is not the best wall over a curved slab
   // (a sphere's slab near its equator bulges past it). Where the miss is one a move of
   // ε/2 can make up, each vertex goes to its own best place against the scanned

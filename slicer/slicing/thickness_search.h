@@ -42,9 +42,12 @@
 // highest point would stand a rim's height above a dome).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <span>
 #include <limits>
 #include <vector>
@@ -75,6 +78,7 @@ struct ThicknessSearchParams {
   // top layer) must lie within ε of this scanned surface too (part_surface_error.h).
   const ScanSurface* scan = nullptr;
   double sliver_width = 0.0;        // loops of mean width 2·area/perimeter under this go, mm
+  bool band_walls = false;          // a failing candidate's walls read again by area (band_walls.h)
   std::span<const Eigen::Vector2f> slope_shift;  // per sorted index (slope_shift.h); may be empty
 };
 
@@ -144,6 +148,11 @@ class ThicknessSearch {
   std::vector<Paths> regions_;
   ColumnExtent columns_;                // lowest and highest point per column (holes)          // the contours of solid_'s layers (caps need them)
   bool trace_ = false;                  // CLOUDRP_TRACE_SEARCH: one line per candidate on stderr
+  // The band reading of a slab's walls (band_walls.h), by slab and fit window, mm: a
+  // pure function of them, asked again for the same candidate by the narrowing and the
+  // backtrack. Shared by the two candidates judged side by side.
+  mutable std::map<std::array<double, 4>, Paths> band_cache_;
+  mutable std::mutex band_mutex_;
 };
 
 }  // namespace cloudrp
