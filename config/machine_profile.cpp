@@ -151,24 +151,122 @@ void read_envelope(const Reader& r, const YAML::Node& n, std::array<double, 3>& 
   }
 }
 
-// A time figure: a finite number in [lo, hi] (lo excluded when open_lo).
-double seconds(const Reader& r, const YAML::Node& n, const std::string& path, double lo,
-               bool open_lo, double hi) {
+// A figure in (lo, hi] (or [lo, hi] when closed_lo).
+double ranged(const Reader& r, const YAML::Node& n, const std::string& path, double lo,
+              bool closed_lo, double hi, const char* unit) {
   const double v = r.number(n, path);
-  if ((open_lo ? v <= lo : v < lo) || v > hi)
-    r.fail(path, fmt::format("must be in {}{}, {}], got {}", open_lo ? "(" : "[", lo, hi, n.Scalar()));
+  if ((closed_lo ? v < lo : v <= lo) || v > hi)
+    r.fail(path, fmt::format("must be in {}{}, {}] {}, got {}", closed_lo ? "[" : "(", lo, hi,
+                             unit, n.Scalar()));
   return v;
 }
 
 void read_timing(const Reader& r, const YAML::Node& n, MachineTiming& out) {
   if (!n.IsMap()) r.fail("timing", fmt::format("must be a mapping, got {}", Reader::show(n)));
   r.only_keys(n, "timing", {"layer_s", "area_s_per_mm2", "contour_s_per_mm"});
-  out.layer_s = seconds(r, r.need(n, "layer_s", "timing.layer_s"), "timing.layer_s", 0.0, true,
-                        kMaxLayerSeconds);
+  out.layer_s = ranged(r, r.need(n, "layer_s", "timing.layer_s"), "timing.layer_s", 0.0, false,
+                       kMaxLayerSeconds, "s");
   if (const YAML::Node a = n["area_s_per_mm2"]; a.IsDefined() && !a.IsNull())
-    out.area_s_per_mm2 = seconds(r, a, "timing.area_s_per_mm2", 0.0, false, kMaxRateSeconds);
+    out.area_s_per_mm2 = ranged(r, a, "timing.area_s_per_mm2", 0.0, true, kMaxRateSeconds, "s/mm²");
   if (const YAML::Node c = n["contour_s_per_mm"]; c.IsDefined() && !c.IsNull())
-    out.contour_s_per_mm = seconds(r, c, "timing.contour_s_per_mm", 0.0, false, kMaxRateSeconds);
+    out.contour_s_per_mm = ranged(r, c, "timing.contour_s_per_mm", 0.0, true, kMaxRateSeconds, "s/mm");
+}
+
+BeamExposure read_beam(const Reader& r, const YAML::Node& n, const std::string& path) {
+  if (!n.IsMap()) r.fail(path, fmt::format("must be a mapping {{power, speed}}, got {}", Reader::show(n)));
+  r.only_keys(n, path, {"power", "speed"});
+  BeamExposure b;
+  b.power_w = ranged(r, r.need(n, "power", path + ".power"), path + ".power", 0, false, 1e5, "W");
+  b.speed_mm_s =
+      ranged(r, r.need(n, "speed", path + ".speed"), path + ".speed", 0, false, 1e5, "mm/s");
+  return b;
+}
+
+void read_scan(const Reader& r, const YAML::Node& n, ScanSettings& s, bool& in_send) {
+  if (!n.IsMap()) r.fail("scan", fmt::format("must be a mapping, got {}", Reader::show(n)));
+  r.only_keys(n, "scan", {"spot", "hatch_spacing", "reference_thickness", "hatch", "contour",
+                          "laser", "contours", "contour_spacing", "hatch_contour_gap",
+                          "start_angle", "rotation", "strategy", "stripe_width", "jump_speed",
+                          "adjust", "in_send"});
+  auto given = [&](const char* key) { return n[key].IsDefined() && !n[key].IsNull(); };
+  s.spot_mm = ranged(r, r.need(n, "spot", "scan.spot"), "scan.spot", 0, false, 5, "mm");
+  s.hatch_spacing_mm = ranged(r, r.need(n, "hatch_spacing", "scan.hatch_spacing"),
+                              "scan.hatch_spacing", 0, false, 5, "mm");
+  s.reference_thickness_mm =
+      ranged(r, r.need(n, "reference_thickness", "scan.reference_thickness"),
+             "scan.reference_thickness", 0, false, kMaxThicknessMm, "mm");
+  s.hatch = read_beam(r, r.need(n, "hatch", "scan.hatch"), "scan.hatch");
+  s.contour = given("contour") ? read_beam(r, n["contour"], "scan.contour") : s.hatch;
+
+  const YAML::Node laser = r.need(n, "laser", "scan.laser");
+  if (!laser.IsMap()) r.fail("scan.laser", fmt::format("must be a mapping, got {}", Reader::show(laser)));
+  r.only_keys(laser, "scan.laser", {"min_power", "max_power", "min_speed", "max_speed"});
+  auto limit = [&](const char* key, const char* unit) {
+    const std::string path = std::string("scan.laser.") + key;
+    return ranged(r, r.need(laser, key, path), path, 0, false, 1e5, unit);
+  };
+  s.min_power_w = limit("min_power", "W");
+  s.max_power_w = limit("max_power", "W");
+  s.min_speed_mm_s = limit("min_speed", "mm/s");
+  s.max_speed_mm_s = limit("max_speed", "mm/s");
+  if (s.max_power_w < s.min_power_w)
+    r.fail("scan.laser.max_power", fmt::format("{} W is below min_power {} W", s.max_power_w, s.min_power_w));
+  if (s.max_speed_mm_s < s.min_speed_mm_s)
+    r.fail("scan.laser.max_speed",
+           fmt::format("{} mm/s is below min_speed {} mm/s", s.max_speed_mm_s, s.min_speed_mm_s));
+  for (const auto& [key, b] : {std::pair<const char*, BeamExposure>{"scan.hatch", s.hatch},
+                               std::pair<const char*, BeamExposure>{"scan.contour", s.contour}}) {
+    if (b.power_w < s.min_power_w || b.power_w > s.max_power_w)
+      r.fail(std::string(key) + ".power",
+             fmt::format("{} W is outside the laser's [{}, {}] W", b.power_w, s.min_power_w, s.max_power_w));
+    if (b.speed_mm_s < s.min_speed_mm_s || b.speed_mm_s > s.max_speed_mm_s)
+      r.fail(std::string(key) + ".speed", fmt::format("{} mm/s is outside the laser's [{}, {}] mm/s",
+                                                      b.speed_mm_s, s.min_speed_mm_s, s.max_speed_mm_s));
+  }
+
+  s.contour_passes = given("contours") ? r.integer(n["contours"], "scan.contours", 1, 20) : 1;
+  s.contour_spacing_mm = given("contour_spacing")
+                             ? ranged(r, n["contour_spacing"], "scan.contour_spacing", 0, false, 5, "mm")
+                             : s.spot_mm;
+  s.hatch_contour_gap_mm =
+      given("hatch_contour_gap")
+          ? ranged(r, n["hatch_contour_gap"], "scan.hatch_contour_gap", 0, true, 5, "mm")
+          : 0.0;
+  s.start_angle_deg =
+      given("start_angle") ? ranged(r, n["start_angle"], "scan.start_angle", -360, true, 360, "degrees")
+                           : 0.0;
+  if (given("rotation")) {
+    s.rotation_deg = r.number(n["rotation"], "scan.rotation");
+    if (s.rotation_deg < 0 || s.rotation_deg >= 180)
+      r.fail("scan.rotation", fmt::format("must be in [0, 180) degrees, got {}", n["rotation"].Scalar()));
+  } else {
+    s.rotation_deg = 67.0;
+  }
+  s.strategy = HatchStrategy::meander;
+  if (given("strategy")) {
+    const std::string st = r.text(n["strategy"], "scan.strategy");
+    if (st == "stripes")
+      s.strategy = HatchStrategy::stripes;
+    else if (st != "meander")
+      r.fail("scan.strategy", fmt::format("must be meander or stripes, got '{}'", st));
+  }
+  if (s.strategy == HatchStrategy::stripes) {
+    s.stripe_width_mm = ranged(r, r.need(n, "stripe_width", "scan.stripe_width"),
+                               "scan.stripe_width", 0, false, 1000, "mm");
+  } else if (given("stripe_width")) {
+    r.fail("scan.stripe_width", "applies to strategy: stripes only");
+  }
+  s.jump_speed_mm_s =
+      given("jump_speed") ? ranged(r, n["jump_speed"], "scan.jump_speed", 0, false, 1e5, "mm/s") : 5000.0;
+  s.adjust = ExposureAdjust::speed;
+  if (given("adjust")) {
+    const std::string a = r.text(n["adjust"], "scan.adjust");
+    if (a == "power")
+      s.adjust = ExposureAdjust::power;
+    else if (a != "speed")
+      r.fail("scan.adjust", fmt::format("must be speed or power, got '{}'", a));
+  }
+  in_send = given("in_send") && r.boolean(n["in_send"], "scan.in_send");
 }
 
 }  // namespace
@@ -193,7 +291,8 @@ MachineProfile parse_profile(std::string_view yaml_text, const std::string& sour
   MachineProfile p;
   p.source = source;
   try {
-    r.only_keys(root, "", {"name", "connection", "timeouts", "layers", "build_envelope", "timing"});
+    r.only_keys(root, "", {"name", "connection", "timeouts", "layers", "build_envelope", "timing",
+                         "scan"});
     p.name = r.text(r.need(root, "name", "name"), "name");
     if (p.name.empty() || p.name.size() > 64)
       r.fail("name", fmt::format("must be 1..64 characters, got {}", p.name.size()));
@@ -220,6 +319,11 @@ MachineProfile parse_profile(std::string_view yaml_text, const std::string& sour
       MachineTiming timing;
       read_timing(r, t, timing);
       p.timing = timing;
+    }
+    if (const YAML::Node sc = root["scan"]; sc.IsDefined() && !sc.IsNull()) {
+      ScanSettings scan;
+      read_scan(r, sc, scan, p.scan_in_send);
+      p.scan = scan;
     }
   } catch (const YAML::Exception& e) {  // any conversion we did not foresee
     throw ConfigError(source, "", fmt::format("YAML error: {}", e.msg));

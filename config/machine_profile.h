@@ -18,6 +18,24 @@
 //     layer_s: 9                           # required in the section, s per layer, (0, 3600]
 //     area_s_per_mm2: 0.004                # optional, s per mm² of net area, [0, 10], default 0
 //     contour_s_per_mm: 0.002              # optional, s per mm of contour, [0, 10], default 0
+//   scan:                                  # optional: a laser machine's scan vectors
+//     spot: 0.1                            # required, mm, beam diameter, (0, 5]
+//     hatch_spacing: 0.1                   # required, mm, (0, 5]
+//     reference_thickness: 0.04            # required, mm, (0, 10]: where hatch/contour hold
+//     hatch: {power: 200, speed: 1000}     # required, W and mm/s at the reference thickness
+//     contour: {power: 150, speed: 800}    # optional, default = hatch
+//     laser: {min_power: 20, max_power: 400, min_speed: 100, max_speed: 4000}  # required
+//     contours: 1                          # optional, passes per loop, 1..20
+//     contour_spacing: 0.1                 # optional, mm, (0, 5], default = spot
+//     hatch_contour_gap: 0                 # optional, mm, [0, 5]
+//     start_angle: 0                       # optional, degrees, [-360, 360]
+//     rotation: 67                         # optional, degrees per layer, [0, 180)
+//     strategy: meander                    # optional, meander | stripes
+//     stripe_width: 5                      # required with stripes, mm, (0, 1000]
+//     jump_speed: 5000                     # optional, mm/s, (0, 100000]
+//     adjust: speed                        # optional, speed | power: which moves first
+//     in_send: true                        # optional: `send` makes the vectors itself
+//   The reference powers and speeds must lie within the laser's limits. docs/vectors.md.
 //
 // Without a timing section the profile says nothing about build time and `timing` is
 // empty; the planner then assumes a figure and says so (machine/spec_from_profile.h).
@@ -34,6 +52,7 @@
 
 #include "config/config_error.h"
 #include "config/machine_uri.h"
+#include "slicer/vectors/scan_settings.h"  // plain figures, header only
 
 namespace cloudrp::config {
 
@@ -65,6 +84,8 @@ struct MachineProfile {
   LayerLimits layers;                      // thickness range the machine builds
   std::array<double, 3> build_envelope_mm{};  // x, y, z extents
   std::optional<MachineTiming> timing;     // build-time figures, if the profile gives them
+  std::optional<ScanSettings> scan;        // scan vectors, if the machine is a laser one
+  bool scan_in_send = false;               // scan.in_send: send makes the vectors
   std::string source;                      // file the profile came from (for messages)
 };
 
