@@ -14,10 +14,12 @@
 // contact sheet) with its passes and hatches, and energy-per-layer.svg and
 // scan-time-per-layer.svg. Prints what was made, the layers outside the machine's
 // thickness range, the layers the laser's limits cannot give the reference E (with the
-// E they get), and thin pieces; --json prints the sidecar's totals as one JSON object.
+// E they get), and thin pieces; --json prints the sidecar's totals as one JSON object
+// with the wall-clock times of reading, making the vectors and writing (times_s).
 // Every file goes through AtomicFile. Exit 0; 1 for a bad job or profile.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -62,9 +64,16 @@ int run_vectors(const VectorsOptions& o) {
     throw config::ConfigError(o.profile, "scan",
                               "missing: the profile describes no laser scan (see docs/vectors.md)");
   const ScanSettings& s = *profile.scan;
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const auto t0 = Clock::now();
   LayerStack job = read_cli(o.job);
   const machine::LayerReading reading = machine::apply_layer_reading(job);
+  const auto t1 = Clock::now();
   const ScanJob scanned = scan_layers(job, s);
+  const auto t2 = Clock::now();
 
   const std::string exposure =
       o.exposure.empty() ? fs::path(o.output).replace_extension(".exposure.json").string() : o.exposure;
@@ -78,6 +87,7 @@ int run_vectors(const VectorsOptions& o) {
     write_text(fs::path(o.svg_dir) / "energy-per-layer.svg", energy_per_layer_svg(scanned));
     write_text(fs::path(o.svg_dir) / "scan-time-per-layer.svg", scan_time_per_layer_svg(scanned));
   }
+  const auto t3 = Clock::now();
 
   const nlohmann::json report = scan_report_json(scanned, s, o.output);
   if (o.json) {
@@ -87,6 +97,7 @@ int run_vectors(const VectorsOptions& o) {
     j["exposure"] = exposure;
     j["reading"] = reading.describe();
     j["unreached_layers"] = report["unreached"];
+    j["times_s"] = {{"read", seconds(t0, t1)}, {"vectors", seconds(t1, t2)}, {"write", seconds(t2, t3)}};
     fmt::print("{}\n", j.dump());
     return 0;
   }
