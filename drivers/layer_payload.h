@@ -2,9 +2,12 @@
 //
 // make_payload(layer, z_bottom) takes the layer's closed contours (int64 nm, already
 // fixed-point) and its z range (mm) and produces the protocol payload: z_top and
-// thickness rounded to the nearest nm, vertices copied. Open polylines and hatches are
-// not carried (our slicer never makes them; docs/protocol.md). Loops with fewer than 3
-// vertices are dropped: they enclose nothing.
+// thickness rounded to the nearest nm, vertices copied. Open polylines are not carried
+// (docs/protocol.md). Loops with fewer than 3 vertices are dropped: they enclose nothing.
+// With an exposure (the layer's scan settings: hatch spacing mm, power W, speed mm/s
+// for contours and hatches), the payload is format 2 and carries the layer's hatches,
+// every Hatches block in order, power rounded to mW and speed to um/s; without one,
+// format 1 and no hatches (wire_check refuses a job whose hatches would go so).
 //
 // Throws std::range_error naming the layer's z when a coordinate or z does not fit the
 // wire's int32 nm (|v| > 2147.483647 mm) or the thickness is not positive.
@@ -18,6 +21,13 @@ namespace cloudrp::drivers {
 using protocol::LayerPayload;
 using protocol::Vertex;
 
-LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm);
+struct LayerExposureMm {
+  double hatch_spacing_mm = 0.0;
+  double contour_power_w = 0.0, contour_speed_mm_s = 0.0;
+  double hatch_power_w = 0.0, hatch_speed_mm_s = 0.0;
+};
+
+LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
+                          const LayerExposureMm* exposure = nullptr);
 
 }  // namespace cloudrp::drivers

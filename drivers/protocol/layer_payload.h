@@ -14,6 +14,14 @@
 //                 vertices       i32 x_nm, i32 y_nm each (4 words per vertex)
 //
 // Size: 7 + sum(2 + 4 * vertices) words. The layer's CRC is crc32_words() over them.
+//
+// Format 2 (since protocol 1.3, only to a machine with capability bit 4, scan_vectors):
+// the same, word 0 = 2, followed by the layer's scan vectors and exposure:
+//   hatch_spacing_nm u32 > 0, contour power mW u32, contour speed um/s u32 > 0,
+//   hatch power mW u32, hatch speed um/s u32 > 0, hatch count u32,
+//   per hatch: i32 x0, y0, x1, y1 nm (8 words)
+// Size: format 1's + 12 + 8 * hatches. The loops are then the beam's contour passes.
+// A payload without vectors is always encoded as format 1 (what a 1.2 machine takes).
 // decode_payload() checks every count against the words actually present before it
 // allocates, and rejects trailing words.
 #pragma once
@@ -26,7 +34,8 @@
 
 namespace cloudrp::protocol {
 
-inline constexpr std::uint16_t kPayloadFormat = 1;
+inline constexpr std::uint16_t kPayloadFormat = 1;         // loops only
+inline constexpr std::uint16_t kPayloadFormatVectors = 2;  // loops, hatches, exposure (1.3)
 
 struct Vertex {
   std::int32_t x_nm = 0;
@@ -34,10 +43,30 @@ struct Vertex {
   friend bool operator==(const Vertex&, const Vertex&) = default;
 };
 
+struct Hatch {
+  Vertex a, b;  // one scan line, from a to b
+  friend bool operator==(const Hatch&, const Hatch&) = default;
+};
+
+// The laser's settings for one kind of vector, as the wire carries them.
+struct WireExposure {
+  std::uint32_t power_mw = 0;    // milliwatts
+  std::uint32_t speed_um_s = 0;  // micrometres per second, > 0
+  friend bool operator==(const WireExposure&, const WireExposure&) = default;
+};
+
+struct ScanVectors {
+  std::uint32_t hatch_spacing_nm = 0;  // > 0
+  WireExposure contour, hatch;
+  std::vector<Hatch> hatches;
+  friend bool operator==(const ScanVectors&, const ScanVectors&) = default;
+};
+
 struct LayerPayload {
   std::int32_t z_top_nm = 0;               // top of the layer, build coordinates
   std::uint32_t thickness_nm = 0;          // z_top - z_bottom
   std::vector<std::vector<Vertex>> loops;  // closed loops, CCW outer, CW holes
+  std::optional<ScanVectors> vectors;      // format 2 when set
   friend bool operator==(const LayerPayload&, const LayerPayload&) = default;
 
   std::size_t vertex_count() const;

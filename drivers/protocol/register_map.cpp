@@ -62,6 +62,7 @@ std::string_view to_string(Result r) {
     case Result::faulted: return "machine in fault";
     case Result::storage: return "machine storage failure";
     case Result::chunk_gap: return "chunk offset past the data held";
+    case Result::vectors_outside: return "a hatch leaves the layer's loops";
   }
   return "unknown result";
 }

@@ -37,7 +37,7 @@
 namespace cloudrp::protocol {
 
 inline constexpr std::uint16_t kMagic = 0x5250;            // "RP"
-inline constexpr std::uint16_t kVersion = 0x0102;          // major << 8 | minor: 1.2
+inline constexpr std::uint16_t kVersion = 0x0103;          // major << 8 | minor: 1.3
 inline constexpr std::uint32_t kNone32 = 0xFFFFFFFFu;      // "no layer" in index registers
 inline constexpr std::uint16_t kMaxReadCount = 125;        // Modbus function 03 limit
 inline constexpr std::uint16_t kMaxWriteCount = 123;       // Modbus function 16 limit
@@ -93,6 +93,8 @@ inline constexpr std::uint16_t variable_thickness = 1u << 0;  // builds variable
 inline constexpr std::uint16_t job_protocol = 1u << 1;        // this document's job protocol
 inline constexpr std::uint16_t pause_resume = 1u << 2;        // pause / resume commands
 inline constexpr std::uint16_t persistent = 1u << 3;          // state survives power loss
+inline constexpr std::uint16_t scan_vectors = 1u << 4;        // takes payload format 2 (hatches,
+                                                              // exposure; since 1.3)
 inline constexpr std::uint16_t simulated = 1u << 15;          // a simulator, not hardware
 inline constexpr std::uint16_t fault_injection = 1u << 14;    // simulator with --fault
 }  // namespace cap
@@ -207,6 +209,7 @@ enum class Result : std::uint16_t {
   faulted = 26,         // machine in fault (detail: MachineError)
   storage = 27,         // could not persist; the machine is now in fault
   chunk_gap = 28,       // chunk offset past the words held (detail: words held)
+  vectors_outside = 29, // a hatch leaves the layer's loops (detail: its index; since 1.3)
 };
 
 std::string_view to_string(MachineState s);

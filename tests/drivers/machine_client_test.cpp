@@ -61,7 +61,7 @@ TEST(MachineClient, IdentifyReportsTheProfile) {
   MachineClient m(*rig.link);
   const MachineIdentity id = m.identify();
   EXPECT_EQ(id.magic, protocol::kMagic);
-  EXPECT_EQ(id.version, 0x0102);
+  EXPECT_EQ(id.version, 0x0103);
   EXPECT_FALSE(id.variable());
   EXPECT_EQ(id.min_thickness_um, 200u);
   EXPECT_EQ(id.max_thickness_um, 200u);

@@ -21,7 +21,7 @@ TEST(RegisterMap, TheFixedPartIsWhereTheIssueSaysItIs) {
   EXPECT_EQ(reg::error_code, 18);
   EXPECT_EQ(reg::identity_count, 19);
   EXPECT_EQ(kMagic, 0x5250);
-  EXPECT_EQ(kVersion, 0x0102);  // 1.1: register 44 added; 1.2: 27..30 no longer the token
+  EXPECT_EQ(kVersion, 0x0103);  // 1.1: register 44 added; 1.2: 27..30 no longer the token; 1.3: payload format 2 (scan vectors)
   EXPECT_EQ(static_cast<int>(MachineState::idle), 0);
 }
 

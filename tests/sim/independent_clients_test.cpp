@@ -18,8 +18,8 @@ std::vector<int> expected_identity(const std::string& profile) {
   const auto p = config::load_profile(SimProcess::profile_path(profile));
   auto hi = [](double mm) { return static_cast<int>(std::llround(mm * 1000) >> 16); };
   auto lo = [](double mm) { return static_cast<int>(std::llround(mm * 1000) & 0xFFFF); };
-  const int caps = 0x800e | (p.layers.variable ? 1 : 0);
-  return {0x5250, 0x0102, caps,
+  const int caps = 0x800e | (p.layers.variable ? 1 : 0) | (p.scan ? 0x10 : 0);
+  return {0x5250, 0x0103, caps,
           hi(p.layers.min_thickness_mm), lo(p.layers.min_thickness_mm),
           hi(p.layers.max_thickness_mm), lo(p.layers.max_thickness_mm),
           hi(p.layers.step_mm), lo(p.layers.step_mm),

@@ -49,7 +49,7 @@ TEST(SimMachine, ServesTheIdentityFromTheProfile) {
   const auto r = m.read(1, 0, reg::identity_count);
   ASSERT_EQ(r.exception, DeviceException::none);
   EXPECT_EQ(r.values[0], 0x5250);
-  EXPECT_EQ(r.values[1], 0x0102);
+  EXPECT_EQ(r.values[1], 0x0103);
   EXPECT_TRUE(r.values[2] & protocol::cap::variable_thickness);
   EXPECT_EQ(protocol::get_u32(&r.values[3]), 20u);
   EXPECT_EQ(protocol::get_u32(&r.values[5]), 1000u);
