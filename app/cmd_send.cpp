@@ -25,6 +25,7 @@
 #include "drivers/in_process_link.h"
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
+#include "drivers/protocol/register_map.h"
 #include "drivers/protocol/state_dir_lock.h"
 #include "machine/build_plan.h"
 #include "machine/identity_check.h"
@@ -134,7 +135,22 @@ void print_plan(const machine::BuildPlan& p, const machine::MachineSpec& m, cons
                                               : std::string(" (all were on it already)"))
                    : "",
                p.vertices);
-  if (m.timing_assumed)
+  if (m.scan) {
+    std::size_t segments = 0;
+    for (const Layer& l : p.layers.layers)
+      for (const Hatches& h : l.hatches) segments += h.ends.size() / 2;
+    fmt::print("  scan vectors: {}, {} hatch segments; exposure per layer holds E = P/(v·h·t) at "
+               "its reference ({} W at {} mm/s, h {} mm, t {} mm){}\n",
+               p.vectors_made ? "made for this machine (scan.in_send)" : "the job's own", segments,
+               m.scan->hatch.power_w, m.scan->hatch.speed_mm_s, m.scan->hatch_spacing_mm,
+               m.scan->reference_thickness_mm,
+               p.unreached.empty() ? std::string()
+                                   : fmt::format("; layers {} cannot reach it within the laser's limits",
+                                                 machine::layer_list(p.unreached)));
+    fmt::print("  estimated build time {} ({} s per layer to recoat + {} of scanning: vectors at their "
+               "speeds, jumps at {} mm/s)\n",
+               hms(p.build_time_s), m.layer_time_s, hms(p.scan_time_s), m.scan->jump_speed_mm_s);
+  } else if (m.timing_assumed)
     fmt::print("  estimated build time {} (assumed {} s per layer: the profile has no timing section)\n",
                hms(p.build_time_s), m.layer_time_s);
   else
@@ -257,13 +273,18 @@ int run_send(const SendOptions& o) {
   // 4. Probe: is it the machine the profile describes?
   {
     drivers::MachineClient probe(*link);
-    const auto mismatch = machine::identity_check(spec, probe.identify(), o.profile);
+    const drivers::MachineIdentity identity = probe.identify();
+    const auto mismatch = machine::identity_check(spec, identity, o.profile);
     if (!mismatch.empty())
       throw JobError(JobError::Kind::refused,
                      fmt::format("{} is not the machine {} describes: ", link->describe(), o.profile) +
                          machine::describe_problems(mismatch, spec));
-    // And the machine's own limit on a layer's size, before the first layer goes.
-    const auto too_large = machine::wire_check(plan, spec, probe.status().max_layer_words);
+    // And the machine's own limit on a layer's size, and whether it takes scan vectors
+    // (capability bit 4, protocol 1.3), before the first layer goes.
+    machine::MachineSpec probed = spec;
+    probed.takes_vectors =
+        spec.takes_vectors && (identity.capabilities & protocol::cap::scan_vectors) != 0;
+    const auto too_large = machine::wire_check(plan, probed, probe.status().max_layer_words);
     if (!too_large.empty())
       throw JobError(JobError::Kind::refused,
                      fmt::format("{}: ", link->describe()) + machine::describe_problems(too_large, spec));

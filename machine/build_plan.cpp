@@ -5,6 +5,7 @@
 
 #include "machine/resample_uniform.h"
 #include "machine/snap_to_step.h"
+#include "slicer/vectors/scan_layers.h"
 
 namespace cloudrp::machine {
 
@@ -23,6 +24,28 @@ double stack_time_s(const LayerStack& s, const MachineSpec& m) {
   double t = 0.0;
   for (const Layer& l : s.layers) t += estimate_layer_time_s(l, m);
   return t;
+}
+
+// A laser machine's stack: its vectors (made, or the job's own) and each layer's figures.
+struct ScannedStack {
+  LayerStack stack;
+  std::vector<ScanLayerInfo> info;
+  double time_s = 0.0;  // recoat + scan, all layers
+};
+
+ScannedStack scanned(LayerStack s, const MachineSpec& m) {
+  ScannedStack out;
+  if (m.scan_in_send) {
+    ScanJob j = scan_layers(s, *m.scan);
+    out.stack = std::move(j.stack);
+    out.info = std::move(j.layers);
+  } else {
+    out.stack = std::move(s);
+    for (std::size_t i = 0; i < out.stack.size(); ++i)
+      out.info.push_back(describe_scan(out.stack.layers[i], i, out.stack.thickness(i), *m.scan));
+  }
+  for (const ScanLayerInfo& in : out.info) out.time_s += m.layer_time_s + in.scan_s;
+  return out;
 }
 
 }  // namespace
@@ -52,13 +75,24 @@ BuildPlan build_plan(const LayerStack& job, const MachineSpec& m) {
     plan.max_snap_shift_mm = s.max_shift_mm;
     variable = std::move(s.stack);
   }
-  plan.variable_layers = variable.size();
-  plan.variable_time_s = stack_time_s(variable, m);
-
   plan.uniform_thickness_mm = m.uniform_thickness_mm();
   UniformStack uniform = resample_uniform(job, plan.uniform_thickness_mm);
+  std::vector<ScanLayerInfo> info;  // of the planned layers, laser machines only
+  if (m.scan) {
+    ScannedStack v = scanned(std::move(variable), m);
+    ScannedStack u = scanned(std::move(uniform.stack), m);
+    variable = std::move(v.stack);
+    uniform.stack = std::move(u.stack);
+    plan.variable_time_s = v.time_s;
+    plan.uniform_time_s = u.time_s;
+    info = m.variable_thickness ? std::move(v.info) : std::move(u.info);
+    plan.vectors_made = m.scan_in_send;
+  } else {
+    plan.variable_time_s = stack_time_s(variable, m);
+    plan.uniform_time_s = stack_time_s(uniform.stack, m);
+  }
+  plan.variable_layers = variable.size();
   plan.uniform_layers = uniform.stack.size();
-  plan.uniform_time_s = stack_time_s(uniform.stack, m);
 
   if (m.variable_thickness) {
     plan.mode = m.thickness_step_mm > 0.0 ? BuildPlan::Mode::snapped : BuildPlan::Mode::as_sliced;
@@ -71,8 +105,17 @@ BuildPlan build_plan(const LayerStack& job, const MachineSpec& m) {
     plan.source = std::move(uniform.source);
   }
   plan.layer_time_s.reserve(plan.layers.size());
-  for (const Layer& l : plan.layers.layers) {
-    plan.layer_time_s.push_back(estimate_layer_time_s(l, m));
+  for (std::size_t i = 0; i < info.size(); ++i) {
+    const ScanLayerInfo& in = info[i];
+    plan.exposure.push_back({m.scan->hatch_spacing_mm, in.contour.power_w, in.contour.speed_mm_s,
+                             in.hatch.power_w, in.hatch.speed_mm_s});
+    if (!(in.hatch.reached && in.contour.reached)) plan.unreached.push_back(i);
+    plan.scan_time_s += in.scan_s;
+  }
+  for (std::size_t i = 0; i < plan.layers.size(); ++i) {
+    const Layer& l = plan.layers.layers[i];
+    plan.layer_time_s.push_back(info.empty() ? estimate_layer_time_s(l, m)
+                                             : m.layer_time_s + info[i].scan_s);
     for (const Contour& c : l.contours) plan.vertices += c.points.size();
     for (const OpenPolyline& p : l.open_polylines) plan.vertices += p.points.size();
   }

@@ -20,12 +20,24 @@
 // machine's minimum — the finest uniform build): saving = 1 - t_variable / t_uniform,
 // both on this machine's figures. With the per-layer term alone this is 1 - n_var/n_uni:
 // the thesis' HTLMS case, 115 layers against 535, gives 78.5 %.
+//
+// A laser machine (MachineSpec::scan, issue 13, docs/vectors.md): with scan_in_send the
+// planned layers (and the uniform alternative's) are first given their scan vectors
+// (slicer/vectors/scan_layers.h: contour passes, hatches); without it the job's own
+// vectors are kept. Every planned layer then gets its exposure (power and speed that
+// keep E = P/(v·h·t) at the reference, for its thickness) in `exposure`, and its time is
+//   t = layer_time_s + contour length / contour speed + hatch length / hatch speed
+//       + jump length / jump speed
+// (recoat plus the vectors at their speeds, as PySLM's build-time analysis does); the
+// area and contour rates are not used. The uniform alternative is scanned the same way
+// at its own thickness, so both sides of the saving hold the same E.
 // O(planned layers · vertices).
 #pragma once
 
 #include <cstddef>
 #include <vector>
 
+#include "drivers/layer_payload.h"
 #include "machine/machine_spec.h"
 #include "slicer/layers/layer_stack.h"
 
@@ -40,6 +52,13 @@ struct BuildPlan {
   double build_time_s = 0.0;          // sum of layer_time_s
   double max_snap_shift_mm = 0.0;     // snapped: largest move of a z_top (<= step / 2)
   std::size_t vertices = 0;           // contour + polyline vertices over all planned layers
+  // A laser machine: the exposure of each planned layer (empty otherwise), what goes
+  // with its vectors on the wire (payload format 2); layers whose E differs from the
+  // reference (the laser's limits), and the plan's total scan time, s.
+  std::vector<drivers::LayerExposureMm> exposure;
+  std::vector<std::size_t> unreached;
+  double scan_time_s = 0.0;
+  bool vectors_made = false;          // send made the vectors (scan.in_send)
 
   // The comparison the plan reports.
   std::size_t variable_layers = 0;    // the job as variable layers

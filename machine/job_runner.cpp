@@ -171,7 +171,8 @@ class Runner {
     return protocol::crc32_words(words);
   }
   drivers::LayerPayload payload(std::size_t i) const {
-    return drivers::make_payload(plan_.layers.layers[i], plan_.layers.z_bottom(i));
+    return drivers::make_payload(plan_.layers.layers[i], plan_.layers.z_bottom(i),
+                                 plan_.exposure.empty() ? nullptr : &plan_.exposure[i]);
   }
 
   [[noreturn]] void inconsistent(const std::string& what) const {

@@ -18,7 +18,10 @@
 // assumption (kAssumedLayerTimeS per layer, nothing else) and timing_assumed says so.
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include "slicer/vectors/scan_settings.h"
 
 namespace cloudrp::machine {
 
@@ -44,6 +47,15 @@ struct MachineSpec {
   double area_time_s_per_mm2 = 0.0;     // per mm² of net contour area (filling)
   double contour_time_s_per_mm = 0.0;   // per mm of contour (tracing the outline)
   bool timing_assumed = true;           // the three figures above are not the machine's own
+
+  // A laser machine (the profile's scan section): its scan settings; whether `send`
+  // makes the vectors itself (scan.in_send); whether the machine takes them on the wire
+  // (payload format 2, capability bit 4 — from the profile: it has a scan section;
+  // confirmed at the probe). With a scan section the plan's time of a layer is
+  // layer_time_s (recoat) + its scan time from the vectors (build_plan.h).
+  std::optional<ScanSettings> scan;
+  bool scan_in_send = false;
+  bool takes_vectors = false;
 
   // The thickness of uniform layers for this machine: its fixed thickness, or for a
   // variable machine its minimum (the finest uniform build it could do instead).

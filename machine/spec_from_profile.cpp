@@ -19,6 +19,9 @@ MachineSpec spec_from_profile(const config::MachineProfile& p) {
     m.contour_time_s_per_mm = p.timing->contour_s_per_mm;
     m.timing_assumed = false;
   }
+  m.scan = p.scan;
+  m.scan_in_send = p.scan && p.scan_in_send;
+  m.takes_vectors = p.scan.has_value();
   return m;
 }
 

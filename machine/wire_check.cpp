@@ -80,7 +80,8 @@ std::vector<JobProblem> wire_check(const BuildPlan& plan, const MachineSpec& m,
   for (std::size_t i = 0; i < n; ++i) {
     const Layer& l = s.layers[i];
     if (!l.open_polylines.empty()) polylines.add(i, static_cast<double>(l.open_polylines.size()));
-    if (!l.hatches.empty()) hatches.add(i, static_cast<double>(l.hatches.size()));
+    const bool vectors = m.takes_vectors && !plan.exposure.empty();  // format 2
+    if (!l.hatches.empty() && !vectors) hatches.add(i, static_cast<double>(l.hatches.size()));
     const std::int64_t top = nm_of(l.z_top), bottom = nm_of(s.z_bottom(i));
     double far = 0.0;
     bool off = off_wire(top) || off_wire(bottom);
@@ -98,6 +99,17 @@ std::vector<JobProblem> wire_check(const BuildPlan& plan, const MachineSpec& m,
           far = std::max({far, std::fabs(to_mm(p.x)), std::fabs(to_mm(p.y))});
         }
     }
+    if (vectors) {
+      words += 12;
+      for (const Hatches& h : l.hatches) {
+        words += 4 * std::uint64_t{h.ends.size()};
+        for (const Point2& p : h.ends)
+          if (off_wire(p.x) || off_wire(p.y)) {
+            off = true;
+            far = std::max({far, std::fabs(to_mm(p.x)), std::fabs(to_mm(p.y))});
+          }
+      }
+    }
     if (off) range.add(i, far);
     if (bottom < -kTolNm) below.add(i, s.z_bottom(i), false);
     if (top > zmax + kTolNm) above.add(i, l.z_top);
@@ -110,9 +122,14 @@ std::vector<JobProblem> wire_check(const BuildPlan& plan, const MachineSpec& m,
                                "(closed loops only, docs/protocol.md)", where(plan, polylines.layers), verb(polylines.layers, "holds", "hold")),
                    reslice});
   if (!hatches.layers.empty())
-    out.push_back({fmt::format("{} {} hatches, which the machine's link cannot carry (the "
-                               "machine fills the loops itself)", where(plan, hatches.layers), verb(hatches.layers, "holds", "hold")),
-                   "write the job without hatches (contours only)"});
+    out.push_back({m.scan ? fmt::format("{} {} hatches, which {} does not take (its identity "
+                                        "has no scan-vector capability, docs/protocol.md 1.3)",
+                                        where(plan, hatches.layers), verb(hatches.layers, "holds", "hold"), m.name)
+                          : fmt::format("{} {} hatches, which the machine's link cannot carry (the "
+                                        "machine fills the loops itself; a laser machine's profile "
+                                        "has a scan section)", where(plan, hatches.layers), verb(hatches.layers, "holds", "hold")),
+                   "write the job without hatches (contours only), or send it to a laser "
+                   "machine that takes scan vectors"});
   if (!short_loops.layers.empty())
     out.push_back({fmt::format("{} {} loops of fewer than 3 vertices (as few as {}), which "
                                "enclose nothing and the link cannot carry",

@@ -9,12 +9,14 @@
 // concerned ("layers 3, 7..9 and 12 of 40") with the figures and what to do; empty:
 // every layer goes as planned. Checked per planned layer, as the wire and the machine
 // would (docs/protocol.md):
-//   - content the link cannot carry: open polylines, hatches, loops of fewer than 3
-//     vertices (make_payload would drop them silently);
+//   - content the link cannot carry: open polylines, loops of fewer than 3 vertices
+//     (make_payload would drop them silently), hatches unless the machine takes scan
+//     vectors (MachineSpec::takes_vectors: a scan section, confirmed by capability bit 4
+//     at the probe) and the plan has their exposure (payload format 2);
 //   - the wire's range: z_top, z_bottom and every vertex within ±2147.483647 mm;
 //   - the layer's place in the envelope: z_bottom >= 0 and z_top <= the envelope's z
 //     (what the machine checks on every commit; 10 nm allowed for rounding);
-//   - size: 7 + Σ(2 + 4·vertices) words <= max_layer_words.
+//   - size: 7 + Σ(2 + 4·vertices) words (format 2: + 12 + 8·hatches) <= max_layer_words.
 // Where x, y lie on the platform is the machine's business (it does not check them);
 // the part's x/y size is job_check's. O(planned layers · vertices). Never throws.
 #pragma once

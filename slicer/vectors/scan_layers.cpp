@@ -35,21 +35,21 @@ void scan_one(const Layer& in, std::size_t index, double thickness, const ScanSe
   out.err_3d = in.err_3d;
   out.err_2d = in.err_2d;
   out.points = in.points;
-  info.thickness_mm = thickness;
-  info.angle_deg = layer_hatch_angle(s, index);
 
   std::map<int, Paths> parts;  // ascending part id: deterministic
   for (const Contour& c : in.contours) parts[c.part].push_back(c.points);
-  const HatchPattern pattern{info.angle_deg, s.hatch_spacing_mm, s.strategy, s.stripe_width_mm};
+  const HatchPattern pattern{layer_hatch_angle(s, index), s.hatch_spacing_mm, s.strategy, s.stripe_width_mm};
   std::vector<Hatches> hatches;
+  std::size_t thin = 0, lost = 0;
+  double lost_area = 0.0;
   for (const auto& [part, loops] : parts) {
     const ContourPasses cp = contour_passes(region_union(loops, {}), s);
     for (const Paths& pass : cp.passes)
       for (const Path& p : pass) out.contours.push_back({p, part});
     for (const Path& p : cp.centre) out.contours.push_back({p, part});
-    info.thin_pieces += cp.thin_pieces;
-    info.lost_pieces += cp.lost_pieces;
-    info.lost_area_mm2 += cp.lost_area_mm2;
+    thin += cp.thin_pieces;
+    lost += cp.lost_pieces;
+    lost_area += cp.lost_area_mm2;
     Hatches h;
     h.part = part;
     h.ends = hatch_lines(cp.hatch_region, pattern);
@@ -57,19 +57,10 @@ void scan_one(const Layer& in, std::size_t index, double thickness, const ScanSe
   }
   out.hatches = std::move(hatches);
 
-  const ScanLengths len = scan_lengths(out);
-  info.contour_mm = len.contour_mm;
-  info.hatch_mm = len.hatch_mm;
-  info.jump_mm = len.jump_mm;
-  info.contour_loops = out.contours.size();
-  for (const Hatches& h : out.hatches) info.hatch_segments += h.ends.size() / 2;
-
-  info.zero_thickness = !(thickness > 0);
-  const double t = info.zero_thickness ? s.reference_thickness_mm : thickness;
-  info.hatch = layer_exposure(s.hatch, s, t);
-  info.contour = layer_exposure(s.contour, s, t);
-  info.scan_s = info.contour_mm / info.contour.speed_mm_s + info.hatch_mm / info.hatch.speed_mm_s +
-                info.jump_mm / s.jump_speed_mm_s;
+  info = describe_scan(out, index, thickness, s);
+  info.thin_pieces = thin;
+  info.lost_pieces = lost;
+  info.lost_area_mm2 = lost_area;
 }
 
 }  // namespace
@@ -96,6 +87,26 @@ ScanLengths scan_lengths(const Layer& layer) {
     }
   len.jump_mm = beam.jump_mm;
   return len;
+}
+
+ScanLayerInfo describe_scan(const Layer& layer, std::size_t index, double thickness,
+                            const ScanSettings& s) {
+  ScanLayerInfo info;
+  info.thickness_mm = thickness;
+  info.angle_deg = layer_hatch_angle(s, index);
+  const ScanLengths len = scan_lengths(layer);
+  info.contour_mm = len.contour_mm;
+  info.hatch_mm = len.hatch_mm;
+  info.jump_mm = len.jump_mm;
+  info.contour_loops = layer.contours.size();
+  for (const Hatches& h : layer.hatches) info.hatch_segments += h.ends.size() / 2;
+  info.zero_thickness = !(thickness > 0);
+  const double t = info.zero_thickness ? s.reference_thickness_mm : thickness;
+  info.hatch = layer_exposure(s.hatch, s, t);
+  info.contour = layer_exposure(s.contour, s, t);
+  info.scan_s = info.contour_mm / info.contour.speed_mm_s + info.hatch_mm / info.hatch.speed_mm_s +
+                info.jump_mm / s.jump_speed_mm_s;
+  return info;
 }
 
 ScanJob scan_layers(const LayerStack& stack, const ScanSettings& s) {

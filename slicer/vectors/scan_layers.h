@@ -53,6 +53,11 @@ struct ScanJob {
 
 ScanJob scan_layers(const LayerStack& stack, const ScanSettings& settings);
 
+// The figures of a layer that already holds its vectors (scanned here, or a vendor's):
+// angle, lengths, jumps, exposure for its thickness, scan time; thin/lost counts 0.
+ScanLayerInfo describe_scan(const Layer& layer, std::size_t index, double thickness,
+                            const ScanSettings& settings);
+
 // The layer's vectors in output order: (contour mm, hatch mm, jump mm).
 struct ScanLengths {
   double contour_mm = 0.0, hatch_mm = 0.0, jump_mm = 0.0;
