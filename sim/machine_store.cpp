@@ -395,9 +395,19 @@ void MachineStore::append_start(const StoredJob& job, std::uint32_t layer) {
 void MachineStore::append_build(const StoredJob& job, const BuildRecord& b) {
   const double t = std::chrono::duration<double>(
                        std::chrono::system_clock::now().time_since_epoch()).count();
-  const json j = {{"job", hex64(job.id)}, {"run", job.run}, {"layer", b.layer}, {"z", b.z_mm},
-                  {"thickness", b.thickness_mm}, {"loops", b.loops}, {"vertices", b.vertices},
-                  {"crc", b.crc}, {"z_nm", b.z_nm}, {"time", t}};
+  json j = {{"job", hex64(job.id)}, {"run", job.run}, {"layer", b.layer}, {"z", b.z_mm},
+            {"thickness", b.thickness_mm}, {"loops", b.loops}, {"vertices", b.vertices},
+            {"crc", b.crc}, {"z_nm", b.z_nm}, {"time", t}};
+  if (b.scan) {
+    j["hatches"] = b.scan->hatches;
+    j["vector_mm"] = b.scan->vector_mm;
+    j["jump_mm"] = b.scan->jump_mm;
+    j["energy_j_mm3"] = b.scan->energy_j_mm3;
+    j["scan_s"] = b.scan->scan_s;
+    j["coverage"] = b.scan->coverage;
+    j["raster_points"] = b.scan->raster_points;
+    j["uncovered"] = b.scan->uncovered;
+  }
   append_line(log_fd_, dir_ / "build-log.jsonl", j.dump() + "\n");
 }
 

@@ -14,7 +14,10 @@
 //                      one fdatasync before the commit is acknowledged. Created (atomically)
 //                      when the job begins; the previous job's journal is removed then.
 //   build-log.jsonl    one line per layer built {job, run, layer, z, thickness, loops,
-//                      vertices, crc, z_nm, time}, appended and fdatasynced; never rewritten
+//                      vertices, crc, z_nm, time}, and for a laser layer (payload format 2)
+//                      its scan figures {hatches, vector_mm, jump_mm, energy_j_mm3, scan_s,
+//                      coverage, raster_points, uncovered} (sim/vector_check.h), appended
+//                      and fdatasynced; never rewritten
 //                      except to cut a torn last line. It is the truth about what was built.
 //   store-id           16 hex digits and a newline: this state storage's id (status
 //                      registers 45..48), random, made (durably) when the directory is
@@ -49,6 +52,7 @@
 #include "drivers/protocol/register_map.h"
 #include "drivers/protocol/state_dir_lock.h"
 #include "sim/commit_journal.h"
+#include "sim/vector_check.h"
 
 namespace cloudrp::sim {
 
@@ -68,6 +72,9 @@ struct BuildRecord {
   std::size_t loops = 0, vertices = 0;
   std::uint32_t crc = 0;
   std::int32_t z_nm = 0;
+  // A laser layer's figures (sim/vector_check.h), logged with it (since protocol 1.3);
+  // written, not read back (nothing resumes from them).
+  std::optional<VectorFigures> scan;
 };
 
 struct LoadedState {

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "drivers/protocol/crc32.h"
+#include "sim/vector_check.h"
 
 namespace cloudrp::sim {
 
@@ -154,6 +155,7 @@ std::vector<std::uint16_t> SimMachine::image(std::uint64_t client) const {
                        protocol::cap::persistent | protocol::cap::simulated;
   if (L.variable) caps |= protocol::cap::variable_thickness;
   if (options_.fault_injection) caps |= protocol::cap::fault_injection;
+  if (profile_.scan) caps |= protocol::cap::scan_vectors;
   w[reg::magic] = protocol::kMagic;
   w[reg::version] = protocol::kVersion;
   w[reg::capabilities] = caps;
@@ -367,6 +369,12 @@ SimMachine::Outcome SimMachine::commit(std::uint64_t owner, std::uint32_t index,
   if (have != crc) return {Result::crc_mismatch, have};
   const protocol::DecodeResult d = protocol::decode_payload(staged_);
   if (!d.payload) return {Result::bad_payload, static_cast<std::uint32_t>(d.error_offset)};
+  if (d.payload->vectors && !profile_.scan) return {Result::bad_payload, 0};  // format 2: not ours
+  if (d.payload->vectors) {
+    const VectorFigures f = check_vectors(*d.payload, profile_.scan->jump_speed_mm_s);
+    if (f.hatches_outside > 0)
+      return {Result::vectors_outside, static_cast<std::uint32_t>(f.first_outside)};
+  }
   if (const Outcome c = check_layer(*d.payload); c.first != Result::ok) return c;
   if (queue_.size() >= options_.queue_capacity) return {Result::queue_full, options_.queue_capacity};
   try {
@@ -510,11 +518,15 @@ void SimMachine::build_layer(std::unique_lock<std::mutex>& lock, bool take_time)
     b.loops = d.payload->loops.size();
     b.vertices = d.payload->vertex_count();
     b.crc = committed_[index].crc;
+    std::optional<protocol::LayerPayload> laser;
+    if (d.payload->vectors && profile_.scan) laser = *d.payload;
+    const double jump_speed = profile_.scan ? profile_.scan->jump_speed_mm_s : 1.0;
     // Log it outside the lock: the sync of the build log must not hold up the link.
     // Until it returns the layer is still "being built" (register 33) and not counted.
     const StoredJob job = *job_;
     std::optional<std::string> failed;
     lock.unlock();
+    if (laser) b.scan = check_vectors(*laser, jump_speed);  // outside the lock: a raster takes a while
     try {
       store_.append_build(job, b);
     } catch (const std::exception& e) {
