@@ -5,21 +5,14 @@
 # passes, hatches, exposure for every layer; reading and writing files apart) as a ratio
 # to the slice time of the same run (load apart): the limit is 1 (hatching takes less than
 # slicing). Also prints what was made and the energy figures.
-#   bench/vectors.sh [--out DIR]
+#   bench/vectors.sh [OUT_DIR]      (default bench-out; CLOUDRP=path/to/cloudrp)
 # Exits non-zero if the ratio misses its limit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-OUT=bench-out
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) OUT=$2; shift 2 ;;
-    *) echo "usage: $0 [--out DIR]" >&2; exit 2 ;;
-  esac
-done
+OUT=${1:-bench-out}
 CLOUDRP=${CLOUDRP:-build/cloudrp}
-[ -x "$CLOUDRP" ] || { echo "build first: cmake --build build" >&2; exit 2; }
-mkdir -p "$OUT"
-export CLOUDRP_NO_PROGRESS=1
+test -x "$CLOUDRP" || { echo "no $CLOUDRP: build first" >&2; exit 2; }
+mkdir -p "$OUT"; export CLOUDRP_NO_PROGRESS=1
 
 [ -s "$OUT/cow.ply" ] || "$CLOUDRP" synth cow -o "$OUT/cow.ply" >/dev/null
 rc=0

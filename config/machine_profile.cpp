@@ -85,6 +85,15 @@ struct Reader {
     return n.Scalar();
   }
 
+  // One of two words: false for the first, true for the second.
+  bool either(const YAML::Node& n, const std::string& path, const char* first,
+              const char* second) const {
+    const std::string v = text(n, path);
+    if (v != first && v != second)
+      fail(path, fmt::format("must be {} or {}, got '{}'", first, second, v));
+    return v == second;
+  }
+
   // A length in mm that the registers can carry exactly: whole micrometres.
   double micrometres(const YAML::Node& n, const std::string& path) const {
     const double v = number(n, path);
@@ -242,14 +251,9 @@ void read_scan(const Reader& r, const YAML::Node& n, ScanSettings& s, bool& in_s
   } else {
     s.rotation_deg = 67.0;
   }
-  s.strategy = HatchStrategy::meander;
-  if (given("strategy")) {
-    const std::string st = r.text(n["strategy"], "scan.strategy");
-    if (st == "stripes")
-      s.strategy = HatchStrategy::stripes;
-    else if (st != "meander")
-      r.fail("scan.strategy", fmt::format("must be meander or stripes, got '{}'", st));
-  }
+  s.strategy = given("strategy") && r.either(n["strategy"], "scan.strategy", "meander", "stripes")
+                   ? HatchStrategy::stripes
+                   : HatchStrategy::meander;
   if (s.strategy == HatchStrategy::stripes) {
     s.stripe_width_mm = ranged(r, r.need(n, "stripe_width", "scan.stripe_width"),
                                "scan.stripe_width", 0, false, 1000, "mm");
@@ -258,14 +262,9 @@ void read_scan(const Reader& r, const YAML::Node& n, ScanSettings& s, bool& in_s
   }
   s.jump_speed_mm_s =
       given("jump_speed") ? ranged(r, n["jump_speed"], "scan.jump_speed", 0, false, 1e5, "mm/s") : 5000.0;
-  s.adjust = ExposureAdjust::speed;
-  if (given("adjust")) {
-    const std::string a = r.text(n["adjust"], "scan.adjust");
-    if (a == "power")
-      s.adjust = ExposureAdjust::power;
-    else if (a != "speed")
-      r.fail("scan.adjust", fmt::format("must be speed or power, got '{}'", a));
-  }
+  s.adjust = given("adjust") && r.either(n["adjust"], "scan.adjust", "speed", "power")
+                 ? ExposureAdjust::power
+                 : ExposureAdjust::speed;
   in_send = given("in_send") && r.boolean(n["in_send"], "scan.in_send");
 }
 

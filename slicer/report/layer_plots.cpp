@@ -13,11 +13,7 @@ std::string error_per_layer_svg(const LayerStack& s, double epsilon_mm,
       slab_steps(s, "2D error (slab to its contours)", [&](std::size_t i) { return s.layers[i].err_2d; })};
   char label[64];
   std::snprintf(label, sizeof label, "epsilon = %g mm", epsilon_mm);
-  PlotOptions o;
-  o.title = "Error per layer";
-  o.x_label = "z (mm)";
-  o.y_label = "error (mm)";
-  o.y_min = 0.0;
+  PlotOptions o = z_plot_options("Error per layer", "error (mm)");
   if (outliers && !outliers->empty()) {
     double top = 2.0 * epsilon_mm;
     for (const Layer& l : s.layers)
@@ -40,11 +36,7 @@ std::string error_per_layer_svg(const LayerStack& s, double epsilon_mm,
 }
 
 std::string thickness_per_layer_svg(const LayerStack& s) {
-  PlotOptions o;
-  o.title = "Layer thickness";
-  o.x_label = "z (mm)";
-  o.y_label = "thickness (mm)";
-  o.y_min = 0.0;
+  const PlotOptions o = z_plot_options("Layer thickness", "thickness (mm)");
   return svg_plot({slab_steps(s, "thickness", [&](std::size_t i) { return s.thickness(i); })}, {}, o);
 }
 

@@ -36,6 +36,16 @@ PlotSeries slab_steps(const LayerStack& s, std::string name, F value) {
   return p;
 }
 
+// Options of a chart against z (mm) with its y axis from 0.
+inline PlotOptions z_plot_options(std::string title, std::string y_label) {
+  PlotOptions o;
+  o.title = std::move(title);
+  o.x_label = "z (mm)";
+  o.y_label = std::move(y_label);
+  o.y_min = 0.0;
+  return o;
+}
+
 inline constexpr const char* kOutlierColor = "#d6249f";  // strays, in every drawing
 
 std::string error_per_layer_svg(const LayerStack& stack, double epsilon_mm,

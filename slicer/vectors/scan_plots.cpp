@@ -8,11 +8,7 @@ namespace cloudrp {
 
 std::string energy_per_layer_svg(const ScanJob& job) {
   const LayerStack& s = job.stack;
-  PlotOptions o;
-  o.title = "Energy density per layer";
-  o.x_label = "z (mm)";
-  o.y_label = "E (J/mm³)";
-  o.y_min = 0.0;
+  const PlotOptions o = z_plot_options("Energy density per layer", "E (J/mm³)");
   std::vector<PlotReference> refs;
   if (!job.layers.empty()) {
     char label[64];
@@ -25,11 +21,7 @@ std::string energy_per_layer_svg(const ScanJob& job) {
 }
 
 std::string scan_time_per_layer_svg(const ScanJob& job) {
-  PlotOptions o;
-  o.title = "Scan time per layer";
-  o.x_label = "z (mm)";
-  o.y_label = "scan time (s)";
-  o.y_min = 0.0;
+  const PlotOptions o = z_plot_options("Scan time per layer", "scan time (s)");
   return svg_plot({slab_steps(job.stack, "scan time", [&](std::size_t i) { return job.layers[i].scan_s; })},
                   {}, o);
 }
