@@ -44,8 +44,10 @@ if(CLOUDRP_FUZZ)
 endif()
 
 # One library per room; dependencies run one way:
-#   cloudrp (app) -> machine -> drivers, config, slicer(layer stack only)
-#   sim -> drivers/protocol, config;  slicer stands alone.
+#   cloudrp (app) -> machine -> drivers, config, slicer(layer stack, scan vectors)
+#   sim -> drivers/protocol, config, slicer(planar geometry, to check scan vectors)
+#   config uses slicer/vectors/scan_settings.h (plain figures, header only);
+#   slicer stands alone.
 add_subdirectory(slicer)
 add_subdirectory(config)
 add_subdirectory(drivers)
