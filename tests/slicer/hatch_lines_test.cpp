@@ -85,8 +85,8 @@ TEST(HatchLines, EverySegmentInsideTheRegionAlongTheDirection) {
   }
 }
 
-// A raster of the region at 0.05 mm: nothing is farther from a line than the spacing
-// allows.
+// A raster of the region at 0.07 mm (not a multiple of the spacing): nothing is farther
+// from a line than the spacing allows.
 TEST(HatchLines, RasterCoverageAtTheSpacing) {
   const double h = 0.1;
   for (const Case& c : cases()) {
@@ -95,8 +95,8 @@ TEST(HatchLines, RasterCoverageAtTheSpacing) {
     for (std::size_t k = 0; k + 1 < e.size(); k += 2) segs.push_back({mm_of(e[k]), mm_of(e[k + 1])});
     int tested = 0, deep = 0;
     double worst_deep = 0, worst = 0;
-    for (double x = 0.025; x < 10; x += 0.05)
-      for (double y = 0.025; y < 10; y += 0.05) {
+    for (double x = 0.013; x < 10; x += 0.07)
+      for (double y = 0.013; y < 10; y += 0.07) {
         const Eigen::Vector2d q(x, y);
         if (!bf_contains(c.region, q)) continue;
         double best = 1e9;
@@ -113,8 +113,8 @@ TEST(HatchLines, RasterCoverageAtTheSpacing) {
           worst_deep = std::max(worst_deep, best);
         }
       }
-    EXPECT_GT(tested, 10000) << c.name;
-    EXPECT_GT(deep, 8000) << c.name;
+    EXPECT_GT(tested, 5000) << c.name;
+    EXPECT_GT(deep, 4000) << c.name;
     EXPECT_LE(worst_deep, h / 2 + 1e-6) << c.name;
     EXPECT_LE(worst, h) << c.name;
   }
