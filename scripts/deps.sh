@@ -10,6 +10,7 @@ PACKAGES=(
   nlohmann-json3-dev libtbb-dev libmodbus-dev libserialport-dev libgtest-dev libgmock-dev
   libbenchmark-dev libpolyclipping-dev
   socat python3 python3-pymodbus python3-serial-asyncio mbpoll
+  libcpp-httplib-dev libsqlite3-dev chromium chromium-driver python3-selenium
 )
 
 missing=()
