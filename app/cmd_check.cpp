@@ -23,7 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "app/build_direction.h"
+#include "slicer/slicing/parse_build_direction.h"
 #include "app/command_registry.h"
 #include "app/outlier_options.h"
 #include "slicer/cloud/read_cloud.h"

@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <random>
 #include <string>
 
 #include "app/command_registry.h"
@@ -27,15 +26,14 @@
 #include "drivers/machine_client.h"
 #include "drivers/protocol/state_dir_lock.h"
 #include "machine/build_plan.h"
-#include "machine/identity_check.h"
-#include "machine/job_check.h"
 #include "machine/job_error.h"
 #include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
-#include "machine/layer_reading.h"
+#include "machine/open_journal.h"
+#include "machine/plan_job.h"
+#include "machine/probe_machine.h"
 #include "machine/spec_from_profile.h"
-#include "machine/wire_check.h"
 #include "sim/sim_machine.h"
 #include "slicer/layers/read_cli.h"
 
@@ -150,13 +148,6 @@ void print_plan(const machine::BuildPlan& p, const machine::MachineSpec& m, cons
   std::fflush(stdout);
 }
 
-std::uint64_t new_owner_token() {
-  std::random_device rd;
-  std::uint64_t v = 0;
-  while (v == 0) v = (std::uint64_t{rd()} << 32) ^ rd();
-  return v;
-}
-
 std::string resume_command(const SendOptions& o) {
   std::string s = fmt::format("cloudrp send {} --profile {}", o.job, o.profile);
   if (!o.connect.empty()) s += " --connect " + o.connect;
@@ -177,49 +168,16 @@ struct TempDir {
   }
 };
 
-machine::Journal open_journal(const SendOptions& o, const fs::path& path,
-                              const machine::JournalHeader& header) {
-  const bool exists = fs::exists(path);
-  if (o.resume) {
-    if (!exists)
-      throw JobError(JobError::Kind::no_journal,
-                     fmt::format("nothing to resume: no journal of this job for this machine in "
-                                 "{} (the job or the profile changed, or it was never sent); send "
-                                 "without --resume to start it", path.parent_path().string()));
-    const machine::JournalState s = machine::read_journal(path);
-    if (s.end == machine::JournalState::End::aborted)
-      throw JobError(JobError::Kind::no_journal,
-                     fmt::format("nothing to resume: the send was aborted ({}); send without "
-                                 "--resume to build the job anew", path.string()));
-    return machine::Journal::reopen(path);
-  }
-  if (exists) {
-    const machine::JournalState s = machine::read_journal(path);
-    if (s.end == machine::JournalState::End::open)
-      throw JobError(JobError::Kind::other_job,
-                     fmt::format("an unfinished send of this job exists ({} of {} layers "
-                                 "confirmed, journal {}): continue it with --resume",
-                                 s.confirmed_count, s.header.layer_count, path.string()));
-  }
-  return machine::Journal::create(path, header);
-}
-
 int run_send(const SendOptions& o) {
   const config::MachineProfile profile = config::load_profile(o.profile);
   const machine::MachineSpec spec = machine::spec_from_profile(profile);
-  LayerStack job = read_cli(o.job);
-  const machine::LayerReading reading = machine::apply_layer_reading(job);
-
+  machine::PlannedJob planned = machine::plan_job(read_cli(o.job), spec, o.profile);
   // 1. Refuse, before connecting, what the machine cannot build.
-  const auto problems = machine::job_check(job, spec, {o.profile});
-  if (!problems.empty())
-    throw JobError(JobError::Kind::refused, machine::describe_problems(problems, spec));
-  const machine::BuildPlan plan = machine::build_plan(job, spec);
-  // What would fail in the middle of the build, as far as known without the machine:
-  // content the link cannot carry, the wire's range, each layer's z in the envelope.
-  const auto unsendable = machine::wire_check(plan, spec, 0);
-  if (!unsendable.empty())
-    throw JobError(JobError::Kind::refused, machine::describe_problems(unsendable, spec));
+  if (!planned.problems.empty())
+    throw JobError(JobError::Kind::refused, machine::describe_problems(planned.problems, spec));
+  const LayerStack& job = planned.job;
+  const machine::LayerReading& reading = planned.reading;
+  const machine::BuildPlan& plan = *planned.plan;
   print_plan(plan, spec, job, o.job, reading);
   if (o.plan_only) return 0;
 
@@ -254,28 +212,16 @@ int run_send(const SendOptions& o) {
     link = drivers::open_link(uri, {profile.timeouts.response_ms, profile.timeouts.retries});
   }
 
-  // 4. Probe: is it the machine the profile describes?
-  {
-    drivers::MachineClient probe(*link);
-    const auto mismatch = machine::identity_check(spec, probe.identify(), o.profile);
-    if (!mismatch.empty())
-      throw JobError(JobError::Kind::refused,
-                     fmt::format("{} is not the machine {} describes: ", link->describe(), o.profile) +
-                         machine::describe_problems(mismatch, spec));
-    // And the machine's own limit on a layer's size, before the first layer goes.
-    const auto too_large = machine::wire_check(plan, spec, probe.status().max_layer_words);
-    if (!too_large.empty())
-      throw JobError(JobError::Kind::refused,
-                     fmt::format("{}: ", link->describe()) + machine::describe_problems(too_large, spec));
-  }
+  // 4. Probe: is it the machine the profile describes, and does it take every layer?
+  machine::probe_machine(*link, spec, o.profile, plan);
 
   // 5. The journal (the lock above makes its check-then-create safe).
   const fs::path state_dir = o.dry_run ? dry_state->path / "controller"
                              : !o.state_dir.empty() ? fs::path(o.state_dir)
                                                     : fs::path(o.job + ".state");
   const std::uint64_t id = machine::job_id(plan.layers, spec.name);
-  machine::JournalHeader header{id, new_owner_token(), plan.layers.size(), o.job, o.profile, spec.name};
-  machine::Journal journal = open_journal(o, machine::journal_path(state_dir, id), header);
+  machine::JournalHeader header{id, machine::new_owner_token(), plan.layers.size(), o.job, o.profile, spec.name};
+  machine::Journal journal = machine::open_journal(machine::journal_path(state_dir, id), header, o.resume);
   if (journal.state().end == machine::JournalState::End::done) {
     fmt::print("the journal says every layer of this job was built already ({}); nothing to do\n",
                journal.path().string());

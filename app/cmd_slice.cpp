@@ -26,11 +26,12 @@
 #include <optional>
 #include <string>
 
-#include "app/build_direction.h"
+#include "slicer/slicing/parse_build_direction.h"
 #include "app/command_registry.h"
 #include "app/outlier_options.h"
 #include "app/progress_bar.h"
 #include "config/machine_profile.h"
+#include "machine/slice_limits.h"
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
 #include "slicer/error/contour_stray.h"
@@ -99,14 +100,7 @@ int run_slice(const SliceOptions& o) {
   if (!o.profile.empty()) {
     const config::MachineProfile prof = config::load_profile(o.profile);
     machine = prof.name;
-    p.min_layer = std::max(p.min_layer, prof.layers.min_thickness_mm);
-    p.max_layer = std::min(p.max_layer, prof.layers.max_thickness_mm);
-    p.step = prof.layers.variable ? prof.layers.step_mm : 0.0;
-    if (!prof.layers.variable) p.min_layer = p.max_layer = prof.layers.max_thickness_mm;
-    if (p.min_layer > p.max_layer)
-      throw std::invalid_argument(fmt::format(
-          "--min-layer {} mm is above the machine's maximum {} mm ({})", p.min_layer,
-          p.max_layer, o.profile));
+    cloudrp::machine::limit_to_machine(p, prof);
   }
 
   auto t0 = std::chrono::steady_clock::now();

@@ -1,5 +1,5 @@
-// build_direction.h — parse "X,Y,Z" (a build direction in cloud coordinates) for the
-// commands that take --build-dir. Throws std::invalid_argument with a one-line message.
+// parse_build_direction.h — parse "X,Y,Z" (a build direction in cloud coordinates) for the
+// commands that take --build-dir and the console's build_dir. Throws std::invalid_argument with a one-line message.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cloudrp::app {
+namespace cloudrp {
 
 inline Eigen::Vector3d parse_build_direction(const std::string& text) {
   Eigen::Vector3d d;
@@ -21,4 +21,4 @@ inline Eigen::Vector3d parse_build_direction(const std::string& text) {
   return d;
 }
 
-}  // namespace cloudrp::app
+}  // namespace cloudrp
