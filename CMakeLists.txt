@@ -44,13 +44,15 @@ if(CLOUDRP_FUZZ)
 endif()
 
 # One library per room; dependencies run one way:
-#   cloudrp (app) -> machine -> drivers, config, slicer(layer stack only)
+#   cloudrp (app) -> console -> machine -> drivers, config, slicer(layer stack only)
+#   console -> sim (the embedded machine)
 #   sim -> drivers/protocol, config;  slicer stands alone.
 add_subdirectory(slicer)
 add_subdirectory(config)
 add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(machine)
+add_subdirectory(console)
 add_subdirectory(app)
 
 if(CLOUDRP_TESTS)
