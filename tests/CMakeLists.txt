@@ -24,7 +24,8 @@ function(cloudrp_test_suite room)
       CLOUDRP_BINARY_DIR="${PROJECT_BINARY_DIR}"
       CLOUDRP_EXE="${PROJECT_BINARY_DIR}/cloudrp"
       CLOUDRP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-    if(room STREQUAL "app" OR room STREQUAL "sim" OR room STREQUAL "machine" OR room STREQUAL "drivers")
+    if(room STREQUAL "app" OR room STREQUAL "sim" OR room STREQUAL "machine" OR room STREQUAL "drivers" OR
+       room STREQUAL "console")
       add_dependencies(${exe} cloudrp)
     endif()
     cloudrp_warnings(${exe})
@@ -43,3 +44,4 @@ cloudrp_test_suite(drivers cloudrp_drivers cloudrp_sim cloudrp_config)
 cloudrp_test_suite(sim cloudrp_sim cloudrp_drivers cloudrp_config nlohmann_json::nlohmann_json)
 cloudrp_test_suite(machine cloudrp_machine cloudrp_sim cloudrp_drivers cloudrp_config cloudrp_slicer)
 cloudrp_test_suite(app cloudrp_slicer cloudrp_machine nlohmann_json::nlohmann_json)
+cloudrp_test_suite(console cloudrp_console cloudrp_machine cloudrp_slicer nlohmann_json::nlohmann_json)
