@@ -45,3 +45,15 @@ cloudrp_test_suite(sim cloudrp_sim cloudrp_drivers cloudrp_config nlohmann_json:
 cloudrp_test_suite(machine cloudrp_machine cloudrp_sim cloudrp_drivers cloudrp_config cloudrp_slicer)
 cloudrp_test_suite(app cloudrp_slicer cloudrp_machine nlohmann_json::nlohmann_json)
 cloudrp_test_suite(console cloudrp_console cloudrp_machine cloudrp_slicer nlohmann_json::nlohmann_json)
+
+# The console in a real browser (tests/console/browser_test.py): Debian's chromium and
+# chromium-driver through python3-selenium, the system's python3 (where Debian puts
+# selenium). Exit 77 (skipped) when they are not installed.
+find_program(CLOUDRP_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CLOUDRP_SYSTEM_PYTHON3)
+  find_program(CLOUDRP_SYSTEM_PYTHON3 python3)
+endif()
+add_test(NAME console_browser
+  COMMAND ${CLOUDRP_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/console/browser_test.py
+          ${PROJECT_BINARY_DIR}/cloudrp ${PROJECT_SOURCE_DIR})
+set_tests_properties(console_browser PROPERTIES LABELS "browser;console" SKIP_RETURN_CODE 77 TIMEOUT 600)

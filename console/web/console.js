@@ -41,7 +41,7 @@ function renderMachines() {
     el("h3", {}, m.name),
     el("p", {}, `${m.uri} · ${m.variable ? "variable" : "fixed"} thickness ${m.thickness_mm[0]}–${m.thickness_mm[1]} mm`),
     el("p", { class: "machine-state" }, "state: ", el("strong", {}, m.state), m.fault ? ` — fault: ${m.fault}` : ""),
-    el("p", {}, m.job ? `job #${m.job.id} ${m.job.name}: layer ${m.job.layer} of ${m.job.layers} (${m.job.state})` : "no job"),
+    el("p", {}, m.job ? `job #${m.job.id} ${m.job.name}: ${m.job.layer} of ${m.job.layers} layers built (${m.job.state})` : "no job"),
     el("p", {}, m.queue.length ? `queue: ${m.queue.map((i) => "#" + i).join(", ")}` : "queue empty"))));
   const sel = $("machine"), keep = sel.value;
   if (sel.options.length !== machines.length) {
