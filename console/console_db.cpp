@@ -33,6 +33,12 @@ class Statement {
   bool ok() const { return s_ != nullptr; }
   void text(int i, const std::string& v) { sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT); }
   void integer(int i, std::int64_t v) { sqlite3_bind_int64(s_, i, v); }
+  // Binds the values to ?1, ?2, ... in order (text for strings, integers otherwise).
+  template <class... V>
+  void bind_all(const V&... v) {
+    int i = 0;
+    (bind_one(++i, v), ...);
+  }
   int step() { return sqlite3_step(s_); }
   std::string col_text(int i) {
     const unsigned char* t = sqlite3_column_text(s_, i);
@@ -41,6 +47,8 @@ class Statement {
   std::int64_t col_int(int i) { return sqlite3_column_int64(s_, i); }
 
  private:
+  void bind_one(int i, const std::string& v) { text(i, v); }
+  void bind_one(int i, std::int64_t v) { integer(i, v); }
   sqlite3_stmt* s_ = nullptr;
 };
 
@@ -55,20 +63,9 @@ constexpr const char* kJobColumns =
     "plan, created, updated";
 
 void bind_job(Statement& s, const JobRecord& j) {
-  s.text(1, j.name);
-  s.text(2, j.machine);
-  s.text(3, j.kind);
-  s.text(4, j.upload);
-  s.text(5, j.cli);
-  s.text(6, j.settings.dump());
-  s.text(7, to_string(j.state));
-  s.integer(8, static_cast<std::int64_t>(j.layers));
-  s.integer(9, static_cast<std::int64_t>(j.layers_built));
-  s.integer(10, j.queue_pos);
-  s.text(11, j.error);
-  s.text(12, j.plan.dump());
-  s.text(13, j.created);
-  s.text(14, j.updated);
+  s.bind_all(j.name, j.machine, j.kind, j.upload, j.cli, j.settings.dump(), std::string(to_string(j.state)),
+             static_cast<std::int64_t>(j.layers), static_cast<std::int64_t>(j.layers_built), j.queue_pos,
+             j.error, j.plan.dump(), j.created, j.updated);
 }
 
 }  // namespace
@@ -103,11 +100,7 @@ void ConsoleDb::machine_seen(const MachineRow& m) {
               "INSERT INTO machines(id, name, uri, profile, first_seen, last_seen) VALUES(?1,?2,?3,?4,?5,?5) "
               "ON CONFLICT(id) DO UPDATE SET name=?2, uri=?3, profile=?4, last_seen=?5");
   if (!s.ok()) fail("cannot record a machine");
-  s.text(1, m.id);
-  s.text(2, m.name);
-  s.text(3, m.uri);
-  s.text(4, m.profile);
-  s.text(5, m.last_seen);
+  s.bind_all(m.id, m.name, m.uri, m.profile, m.last_seen);
   if (s.step() != SQLITE_DONE) fail("cannot record machine " + m.id);
 }
 
@@ -174,12 +167,7 @@ std::int64_t ConsoleDb::add_event(EventRow e) {
   std::lock_guard lock(mu_);
   Statement s(db_, "INSERT INTO events(job, machine, time, kind, who, text) VALUES(?1,?2,?3,?4,?5,?6)");
   if (!s.ok()) fail("cannot record an event");
-  s.integer(1, e.job);
-  s.text(2, e.machine);
-  s.text(3, e.time);
-  s.text(4, e.kind);
-  s.text(5, e.who);
-  s.text(6, e.text);
+  s.bind_all(e.job, e.machine, e.time, e.kind, e.who, e.text);
   if (s.step() != SQLITE_DONE) fail("cannot record an event");
   return sqlite3_last_insert_rowid(db_);
 }

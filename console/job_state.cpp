@@ -18,31 +18,26 @@ constexpr std::array<std::pair<Command, const char*>, 5> kCommands{{
     {Command::cancel, "cancel"}, {Command::dequeue, "dequeue"},
 }};
 
+template <class E, std::size_t N>
+const char* name_in(const std::array<std::pair<E, const char*>, N>& table, E e) {
+  for (const auto& [k, v] : table)
+    if (k == e) return v;
+  return "?";
+}
+
+template <class E, std::size_t N>
+std::optional<E> value_in(const std::array<std::pair<E, const char*>, N>& table, std::string_view s) {
+  for (const auto& [k, v] : table)
+    if (s == v) return k;
+  return std::nullopt;
+}
+
 }  // namespace
 
-const char* to_string(JobState s) {
-  for (const auto& [k, v] : kStates)
-    if (k == s) return v;
-  return "?";
-}
-
-std::optional<JobState> parse_job_state(std::string_view s) {
-  for (const auto& [k, v] : kStates)
-    if (s == v) return k;
-  return std::nullopt;
-}
-
-const char* to_string(Command c) {
-  for (const auto& [k, v] : kCommands)
-    if (k == c) return v;
-  return "?";
-}
-
-std::optional<Command> parse_command(std::string_view s) {
-  for (const auto& [k, v] : kCommands)
-    if (s == v) return k;
-  return std::nullopt;
-}
+const char* to_string(JobState s) { return name_in(kStates, s); }
+std::optional<JobState> parse_job_state(std::string_view s) { return value_in(kStates, s); }
+const char* to_string(Command c) { return name_in(kCommands, c); }
+std::optional<Command> parse_command(std::string_view s) { return value_in(kCommands, s); }
 
 bool allowed(Command c, JobState s) {
   switch (c) {

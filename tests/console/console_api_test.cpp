@@ -89,13 +89,11 @@ TEST(ConsoleApi, ACliJobIsPlannedQueuedAndBuiltExactlyOnce) {
   TempDir dir("console-api");
   Server s(dir.path / "state", 20);
   ASSERT_TRUE(s.ready()) << s.err();
-  const Reply up = s.upload("part.cli", cli_job(12, 0.1), "sim-variable");
-  ASSERT_EQ(up.status, 201) << up.text;
-  const std::int64_t id = up.body["id"].get<std::int64_t>();
+  const std::int64_t id = s.upload_ready("part.cli", cli_job(12, 0.1), "sim-variable");
+  ASSERT_NE(id, 0);
 
   // The plan, before anything is sent.
-  json j = s.wait_state(id, "ready");
-  ASSERT_EQ(j["state"], "ready") << j;
+  json j = s.job(id);
   for (const char* k : {"id", "name", "machine", "state", "layers", "layers_built", "eta_s"}) EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["layers"], 12);
   EXPECT_EQ(j["layers_built"], 0);
@@ -108,9 +106,9 @@ TEST(ConsoleApi, ACliJobIsPlannedQueuedAndBuiltExactlyOnce) {
   EXPECT_GT(plan["saving"].get<double>(), 0.5);
   EXPECT_EQ(j["eta_basis"], "plan");
   EXPECT_NEAR(j["eta_s"].get<double>(), plan["build_time_s"].get<double>(), 1e-6);
-  EXPECT_EQ(s.post("/api/jobs/" + std::to_string(id) + "/pause").status, 409);
+  EXPECT_EQ(s.post(job_path(id, "pause")).status, 409);
 
-  ASSERT_EQ(s.post("/api/jobs/" + std::to_string(id) + "/start", "ada").status, 200);
+  ASSERT_EQ(s.post(job_path(id, "start"), "ada").status, 200);
   j = s.wait_state(id, "completed");
   ASSERT_EQ(j["state"], "completed") << j;
   EXPECT_EQ(j["layers_built"], 12);
@@ -130,10 +128,10 @@ TEST(ConsoleApi, ACliJobIsPlannedQueuedAndBuiltExactlyOnce) {
     EXPECT_NE(std::find(kinds.begin(), kinds.end(), k), kinds.end()) << k;
 
   // The wrong state: 409 with one line.
-  const Reply again = s.post("/api/jobs/" + std::to_string(id) + "/start");
+  const Reply again = s.post(job_path(id, "start"));
   EXPECT_EQ(again.status, 409);
   EXPECT_NE(again.body.value("error", "").find("completed"), std::string::npos) << again.text;
-  EXPECT_EQ(s.post("/api/jobs/" + std::to_string(id) + "/resume").status, 409);
+  EXPECT_EQ(s.post(job_path(id, "resume")).status, 409);
   EXPECT_EQ(s.post("/api/jobs/999/start").status, 404);
 
   // The drawings and the report.
@@ -164,24 +162,23 @@ TEST(ConsoleApi, AJobTheMachineCannotBuildIsRefusedWithTheReasons) {
   EXPECT_FALSE(j["plan"]["fits"].get<bool>());
   EXPECT_FALSE(j["plan"]["problems"].empty());
   EXPECT_NE(j["error"].get<std::string>().find("sim-variable"), std::string::npos) << j["error"];
-  EXPECT_EQ(s.post("/api/jobs/" + std::to_string(up.body["id"].get<int>()) + "/start").status, 409);
+  EXPECT_EQ(s.post(job_path(up.body["id"], "start")).status, 409);
 }
 
 TEST(ConsoleApi, AFixedMachineGetsTheJobResampledAndThePlanSaysSo) {
   TempDir dir("console-api");
   Server s(dir.path / "state", 20);
   ASSERT_TRUE(s.ready()) << s.err();
-  const Reply up = s.upload("thick.cli", cli_job(3, 0.4), "sim-fixed");
-  ASSERT_EQ(up.status, 201) << up.text;
-  json j = s.wait_state(up.body["id"], "ready");
-  ASSERT_EQ(j["state"], "ready") << j;
+  const std::int64_t id = s.upload_ready("thick.cli", cli_job(3, 0.4), "sim-fixed");
+  ASSERT_NE(id, 0);
+  json j = s.job(id);
   EXPECT_TRUE(j["plan"]["resampled"].get<bool>());
   EXPECT_EQ(j["plan"]["job_layers"], 3);
   EXPECT_EQ(j["layers"], 6);  // 1.2 mm in uniform 0.2 mm layers
   EXPECT_EQ(j["plan"]["variable_layers"], 3);
   EXPECT_GT(j["plan"]["saving"].get<double>(), 0.0);
-  ASSERT_EQ(s.post("/api/jobs/" + std::to_string(up.body["id"].get<int>()) + "/start").status, 200);
-  j = s.wait_state(up.body["id"], "completed");
+  ASSERT_EQ(s.post(job_path(id, "start")).status, 200);
+  j = s.wait_state(id, "completed");
   EXPECT_EQ(j["state"], "completed") << j;
   EXPECT_EQ(builds_per_layer(s.state(), "sim-fixed", j["machine_job_id"], 6), std::vector<std::size_t>(6, 1));
 }

@@ -8,23 +8,14 @@
 namespace cloudrp::console::testing {
 namespace {
 
-std::string path(std::int64_t id, const std::string& what) { return "/api/jobs/" + std::to_string(id) + "/" + what; }
-
-std::int64_t upload_ready(const Server& s, const std::string& name, const std::string& bytes, const std::string& m) {
-  const Reply r = s.upload(name, bytes, m);
-  EXPECT_EQ(r.status, 201) << r.text;
-  const std::int64_t id = r.body.value("id", std::int64_t{0});
-  EXPECT_EQ(s.wait_state(id, "ready")["state"], "ready");
-  return id;
-}
+const auto path = job_path;
 
 TEST(ConsoleControl, PauseHoldsTheJobAndResumeFinishesItWithNothingBuiltTwice) {
   TempDir dir("console-control");
   Server s(dir.path / "state", 100);
   ASSERT_TRUE(s.ready()) << s.err();
-  const std::int64_t id = upload_ready(s, "part.cli", cli_job(20, 0.1), "sim-variable");
-  ASSERT_EQ(s.post(path(id, "start")).status, 200);
-  json j = s.wait_job(id, [](const json& x) { return x["layers_built"].get<int>() >= 2 || x["state"] == "completed"; });
+  const std::int64_t id = s.upload_ready("part.cli", cli_job(20, 0.1), "sim-variable");
+  json j = s.start_until_built(id, 2);
   ASSERT_EQ(j["state"], "building") << j;
   // While it builds: the ETA comes from the plan corrected by the layers measured.
   EXPECT_EQ(j["eta_basis"], "measured") << j;
@@ -56,11 +47,11 @@ TEST(ConsoleControl, OneQueuePerMachineInOrderWithReorderAndRemove) {
   TempDir dir("console-control");
   Server s(dir.path / "state", 60);
   ASSERT_TRUE(s.ready()) << s.err();
-  const std::int64_t a = upload_ready(s, "a.cli", cli_job(15, 0.1, 40), "sim-variable");
-  const std::int64_t b = upload_ready(s, "b.cli", cli_job(3, 0.1, 60), "sim-variable");
-  const std::int64_t c = upload_ready(s, "c.cli", cli_job(3, 0.1, 80), "sim-variable");
-  const std::int64_t d = upload_ready(s, "d.cli", cli_job(3, 0.1, 70), "sim-variable");
-  const std::int64_t f = upload_ready(s, "f.cli", cli_job(3, 0.4, 70), "sim-fixed");
+  const std::int64_t a = s.upload_ready("a.cli", cli_job(15, 0.1, 40), "sim-variable");
+  const std::int64_t b = s.upload_ready("b.cli", cli_job(3, 0.1, 60), "sim-variable");
+  const std::int64_t c = s.upload_ready("c.cli", cli_job(3, 0.1, 80), "sim-variable");
+  const std::int64_t d = s.upload_ready("d.cli", cli_job(3, 0.1, 70), "sim-variable");
+  const std::int64_t f = s.upload_ready("f.cli", cli_job(3, 0.4, 70), "sim-fixed");
   for (const auto id : {a, b, c, d}) ASSERT_EQ(s.post(path(id, "start")).status, 200);
   ASSERT_EQ(s.wait_state(a, "building")["state"], "building");
   // The other machine's queue is its own: f builds while a holds sim-variable.
@@ -97,13 +88,13 @@ TEST(ConsoleControl, CancelEndsAQueuedJobAtOnceAndABuildingOneAtTheMachine) {
   TempDir dir("console-control");
   Server s(dir.path / "state", 100);
   ASSERT_TRUE(s.ready()) << s.err();
-  const std::int64_t a = upload_ready(s, "a.cli", cli_job(30, 0.1, 40), "sim-variable");
-  const std::int64_t b = upload_ready(s, "b.cli", cli_job(3, 0.1, 60), "sim-variable");
-  ASSERT_EQ(s.post(path(a, "start")).status, 200);
+  const std::int64_t a = s.upload_ready("a.cli", cli_job(30, 0.1, 40), "sim-variable");
+  const std::int64_t b = s.upload_ready("b.cli", cli_job(3, 0.1, 60), "sim-variable");
+  json j = s.start_until_built(a, 1);
   ASSERT_EQ(s.post(path(b, "start")).status, 200);
+  EXPECT_EQ(s.job(b)["state"], "queued");
   ASSERT_EQ(s.post(path(b, "cancel")).status, 200);
   EXPECT_EQ(s.job(b)["state"], "aborted");
-  json j = s.wait_job(a, [](const json& x) { return x["layers_built"].get<int>() >= 1 || x["state"] != "building"; });
   ASSERT_EQ(j["state"], "building") << j;
   ASSERT_EQ(s.post(path(a, "cancel")).status, 200);
   j = s.wait_state(a, "aborted");

@@ -37,6 +37,10 @@ struct Reply {
   std::string text;
 };
 
+inline std::string job_path(std::int64_t id, const std::string& what) {
+  return "/api/jobs/" + std::to_string(id) + "/" + what;
+}
+
 // A console server process; SIGKILLed when it goes (Process), unless stopped before.
 class Server {
  public:
@@ -91,6 +95,25 @@ class Server {
   }
 
   json job(std::int64_t id) const { return get("/api/jobs/" + std::to_string(id)).body; }
+
+  // Uploads a CLI job and waits for its plan; the job's id (0 if refused or failed).
+  std::int64_t upload_ready(const std::string& name, const std::string& bytes, const std::string& machine) const {
+    const Reply r = upload(name, bytes, machine);
+    EXPECT_EQ(r.status, 201) << r.text;
+    const std::int64_t id = r.body.value("id", std::int64_t{0});
+    const json j = wait_state(id, "ready");
+    EXPECT_EQ(j.value("state", ""), "ready") << j;
+    return j.value("state", "") == "ready" ? id : 0;
+  }
+
+  // Starts the job and waits until the machine has built `built` layers of it; the job
+  // as then (its state "building" unless something went wrong).
+  json start_until_built(std::int64_t id, int built) const {
+    EXPECT_EQ(post(job_path(id, "start")).status, 200);
+    return wait_job(id, [&](const json& x) {
+      return x["layers_built"].get<int>() >= built || (x["state"] != "building" && x["state"] != "queued");
+    });
+  }
 
   // Polls the job until pred holds; returns the last answer.
   template <class P>

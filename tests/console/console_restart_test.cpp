@@ -10,7 +10,22 @@
 namespace cloudrp::console::testing {
 namespace {
 
-std::string path(std::int64_t id, const std::string& what) { return "/api/jobs/" + std::to_string(id) + "/" + what; }
+const auto path = job_path;
+
+// Starts a console on `state`, uploads a 25-layer job and has `built` layers of it built;
+// the job's id and layers built then (0, 0 on failure, reported).
+std::pair<std::int64_t, std::size_t> console_mid_job(const fs::path& state, int built,
+                                                     const std::function<void(Server&)>& then) {
+  Server s(state, 100, {}, "first");
+  EXPECT_TRUE(s.ready()) << s.err();
+  const std::int64_t id = s.upload_ready("part.cli", cli_job(25, 0.1), "sim-variable");
+  if (id == 0) return {0, 0};
+  const json j = s.start_until_built(id, built);
+  EXPECT_EQ(j["state"], "building") << j;
+  if (j["state"] != "building") return {0, 0};
+  then(s);
+  return {id, j["layers_built"].get<std::size_t>()};
+}
 
 bool has_event(const json& j, const std::string& kind) {
   for (const json& e : j["events"])
@@ -21,22 +36,11 @@ bool has_event(const json& j, const std::string& kind) {
 TEST(ConsoleRestart, SigkillMidJobThenRestartResumesWithNothingBuiltTwice) {
   TempDir dir("console-restart");
   const fs::path state = dir.path / "state";
-  std::int64_t id = 0;
-  std::size_t built_before = 0;
-  {
-    Server s(state, 100, {}, "first");
-    ASSERT_TRUE(s.ready()) << s.err();
-    const Reply up = s.upload("part.cli", cli_job(25, 0.1), "sim-variable");
-    ASSERT_EQ(up.status, 201) << up.text;
-    id = up.body["id"];
-    ASSERT_EQ(s.wait_state(id, "ready")["state"], "ready");
-    ASSERT_EQ(s.post(path(id, "start")).status, 200);
-    const json j = s.wait_job(id, [](const json& x) { return x["layers_built"].get<int>() >= 3 || (x["state"] != "building" && x["state"] != "queued"); });
-    ASSERT_EQ(j["state"], "building") << j;
+  const auto [id, built_before] = console_mid_job(state, 3, [](Server& s) {
     s.process().kill(SIGKILL);
-    ASSERT_TRUE(s.process().wait(30s).has_value());
-    built_before = j["layers_built"];
-  }
+    EXPECT_TRUE(s.process().wait(30s).has_value());
+  });
+  ASSERT_NE(id, 0);
   Server s(state, 100, {}, "second");
   ASSERT_TRUE(s.ready()) << s.err();
   // Continued by itself (the machine held the job for a restart), or held because the
@@ -56,19 +60,10 @@ TEST(ConsoleRestart, SigkillMidJobThenRestartResumesWithNothingBuiltTwice) {
 TEST(ConsoleRestart, SigtermLeavesTheJobPausedAndResumeFinishesItAfterTheNextStart) {
   TempDir dir("console-restart");
   const fs::path state = dir.path / "state";
-  std::int64_t id = 0;
-  {
-    Server s(state, 100, {}, "first");
-    ASSERT_TRUE(s.ready()) << s.err();
-    const Reply up = s.upload("part.cli", cli_job(25, 0.1), "sim-variable");
-    ASSERT_EQ(up.status, 201) << up.text;
-    id = up.body["id"];
-    ASSERT_EQ(s.wait_state(id, "ready")["state"], "ready");
-    ASSERT_EQ(s.post(path(id, "start")).status, 200);
-    const json j = s.wait_job(id, [](const json& x) { return x["layers_built"].get<int>() >= 2 || (x["state"] != "building" && x["state"] != "queued"); });
-    ASSERT_EQ(j["state"], "building") << j;
+  const auto [id, built_before] = console_mid_job(state, 2, [](Server& s) {
     EXPECT_EQ(s.stop(), std::optional<int>(0)) << s.err();
-  }
+  });
+  ASSERT_NE(id, 0);
   Server s(state, 100, {}, "second");
   ASSERT_TRUE(s.ready()) << s.err();
   json j = s.job(id);
@@ -76,6 +71,7 @@ TEST(ConsoleRestart, SigtermLeavesTheJobPausedAndResumeFinishesItAfterTheNextSta
   ASSERT_EQ(s.post(path(id, "resume")).status, 200);
   j = s.wait_state(id, "completed", 120s);
   ASSERT_EQ(j["state"], "completed") << j;
+  EXPECT_GE(j["layers_built"].get<std::size_t>(), built_before);
   EXPECT_EQ(builds_per_layer(state, "sim-variable", j["machine_job_id"], 25), std::vector<std::size_t>(25, 1));
 }
 
