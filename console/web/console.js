@@ -129,7 +129,7 @@ function renderDetail() {
     layerShown = Math.max(0, Math.min(layerShown, d.layers - 1));
     const src = withToken(`/api/jobs/${d.id}/layers/${layerShown}.svg`);
     if ($("d-layer").getAttribute("src") !== src) $("d-layer").setAttribute("src", src);
-    $("d-layer-k").textContent = `layer ${layerShown} of ${d.layers}` + (layerShown === d.layers_built && d.state === "building" ? " (being built)" : "");
+    $("d-layer-k").textContent = `layer ${layerShown + 1} of ${d.layers}` + (layerShown === d.layers_built && d.state === "building" ? " (being built)" : "");
   }
   for (const c of ["error", "thickness"]) {
     const src = withToken(`/api/jobs/${d.id}/charts/${c}.svg?v=${d.state}`);

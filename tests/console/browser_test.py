@@ -94,7 +94,9 @@ def main():
         driver.get(url)
         q = lambda css: driver.find_element(By.CSS_SELECTOR, css)
         wait("both machines", lambda: len(driver.find_elements(By.CSS_SELECTOR, "#machines .card")) == 2, 30)
-        wait("the machines read idle", lambda: all("idle" in c.text for c in driver.find_elements(By.CSS_SELECTOR, "#machines .card")), 30)
+        wait("the machines read idle", lambda: driver.execute_script(
+            "const c = [...document.querySelectorAll('#machines .card')];"
+            "return c.length == 2 && c.every(e => e.textContent.includes('state: idle'));"), 30)
         q("#who").send_keys("ada" + Keys.TAB)
 
         # The keyboard: "n" goes to the file field.
@@ -111,35 +113,44 @@ def main():
         minl.clear(); minl.send_keys("0.04")
         q("#submit").send_keys(Keys.ENTER)
         row = "#jobs tbody tr[data-job='1']"
-        state = lambda: q(row + " td.state").text
+        # The page redraws its tables on every event: read them in one script call, and
+        # press buttons by finding them again until the key reaches one.
+        text = lambda css: driver.execute_script(
+            "const e = document.querySelector(arguments[0]); return e ? e.textContent : '';", css)
+        state = lambda: text(row + " td.state")
+
+        def press(css):
+            def once():
+                q(css).send_keys(Keys.ENTER)
+                return True
+            wait(f"to press {css}", once, 30)
         wait("the job to appear", lambda: driver.find_elements(By.CSS_SELECTOR, row), 30)
         wait("the slicing to finish with a plan", lambda: state().startswith("ready"), 300)
-        wait("the plan shown", lambda: "yes" in q("#d-plan").text and "saving" in q("#d-plan").text, 30)
-        layers = int(re.search(r"/ (\d+)", q(row + " td.layers").text).group(1))
+        wait("the plan shown", lambda: "yes" in text("#d-plan") and "saving" in text("#d-plan"), 30)
+        layers = int(re.search(r"/ (\d+)", text(row + " td.layers")).group(1))
         assert 5 <= layers <= 16, f"{layers} layers for the sphere"
         shot(driver, "console-plan.png")
 
         # Queue it from the keyboard, watch layers complete.
-        btn = q(row + " button[data-action='start']")
-        btn.send_keys(Keys.ENTER)
+        press(row + " button[data-action='start']")
         wait("the build to start", lambda: state().startswith("building"), 60)
-        built = lambda: int(re.match(r"(\d+) /", q(row + " td.layers").text).group(1))
+        built = lambda: int(re.match(r"(\d+) /", text(row + " td.layers")).group(1))
         wait("two layers built", lambda: built() >= 2, 60)
-        wait("the measured ETA", lambda: "measured" in q("#d-eta").text, 60)
+        wait("the measured ETA", lambda: "measured" in text("#d-eta"), 60)
         shot(driver, "console-building.png")
 
-        q(row + " button[data-action='pause']").send_keys(Keys.ENTER)
+        press(row + " button[data-action='pause']")
         wait("the job paused", lambda: state().startswith("paused"), 60)
         at_pause = built()
         assert at_pause < layers, "paused after the last layer"
-        q(row + " button[data-action='resume']").send_keys(Keys.ENTER)
+        press(row + " button[data-action='resume']")
         wait("the job completed", lambda: state().startswith("completed"), 120)
         assert built() == layers, f"{built()} of {layers} built"
 
         # The history names who did what.
         def history():
-            items = driver.find_elements(By.CSS_SELECTOR, "#history li")
-            return [(li.get_attribute("data-kind"), li.text) for li in items]
+            return driver.execute_script(
+                "return [...document.querySelectorAll('#history li')].map(li => [li.dataset.kind, li.textContent]);")
         wait("the history complete", lambda: any(k == "completed" for k, _ in history()), 30)
         h = history()
         kinds = [k for k, _ in h]
