@@ -62,6 +62,7 @@ struct MachineSlot {
   std::string state = "unknown";   // the machine's own state (register 15) as last read
   std::string fault;               // its error, when in fault
   std::string reach;               // "" or why it could not be read
+  nlohmann::json identity;         // what the machine itself reports (registers 0..14), once read
   std::unique_ptr<drivers::Link> status_link;
   Clock::time_point last_status{};
 };
@@ -220,6 +221,7 @@ nlohmann::json ConsoleService::machines_json() {
     o["state"] = s->state;
     o["variable"] = s->m->spec().variable_thickness;
     o["fault"] = s->fault;
+    o["identity"] = s->identity;
     o["unreachable"] = s->reach;
     o["profile"] = s->m->profile_path();
     o["thickness_mm"] = {s->m->spec().min_thickness_mm, s->m->spec().max_thickness_mm};
@@ -575,6 +577,16 @@ void ConsoleService::idle_status(MachineSlot& m) {
   try {
     if (!m.status_link) m.status_link = m.m->open_link();
     drivers::MachineClient c(*m.status_link);
+    if (m.identity.is_null()) {
+      const drivers::MachineIdentity id = c.identify();
+      nlohmann::json ident = {{"protocol", fmt::format("{}.{}", id.version >> 8, id.version & 0xff)},
+                              {"variable", id.variable()},
+                              {"thickness_mm", {id.min_thickness_mm(), id.max_thickness_mm()}},
+                              {"step_mm", id.step_mm()},
+                              {"envelope_mm", {id.envelope_mm(0), id.envelope_mm(1), id.envelope_mm(2)}}};
+      std::lock_guard lock(mu_);
+      m.identity = std::move(ident);
+    }
     const drivers::MachineStatus st = c.status();
     state = std::string(protocol::to_string(st.state));
     if (st.state == drivers::MachineState::fault) fault = machine::machine_error_words(st.error);

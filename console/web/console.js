@@ -40,6 +40,7 @@ function renderMachines() {
   box.replaceChildren(...machines.map((m) => el("div", { class: "card", "data-machine": m.id },
     el("h3", {}, m.name),
     el("p", {}, `${m.uri} · ${m.variable ? "variable" : "fixed"} thickness ${m.thickness_mm[0]}–${m.thickness_mm[1]} mm`),
+    m.identity ? el("p", {}, `reports protocol ${m.identity.protocol}, envelope ${m.identity.envelope_mm.join(" × ")} mm`) : "",
     el("p", { class: "machine-state" }, "state: ", el("strong", {}, m.state), m.fault ? ` — fault: ${m.fault}` : ""),
     el("p", {}, m.job ? `job #${m.job.id} ${m.job.name}: ${m.job.layer} of ${m.job.layers} layers built (${m.job.state})` : "no job"),
     el("p", {}, m.queue.length ? `queue: ${m.queue.map((i) => "#" + i).join(", ")}` : "queue empty"))));

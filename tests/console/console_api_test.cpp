@@ -33,6 +33,10 @@ TEST(ConsoleApi, ListsEachMachineOfTheProfilesWithItsKeys) {
     return true;
   }, 30s);
   EXPECT_TRUE(idle) << s.get("/api/machines").text;
+  for (const json& m : s.get("/api/machines").body) {
+    ASSERT_TRUE(m["identity"].is_object()) << m;
+    EXPECT_EQ(m["identity"]["variable"], m["variable"]);
+  }
   // The page is served from the binary.
   const auto page = s.client().Get("/");
   ASSERT_TRUE(page);
