@@ -161,6 +161,17 @@ def main():
         assert any(k == "queued" and "ada" in t for k, t in h), "the queueing is not ada's"
         shot(driver, "console-history.png")
         shot(driver, "console-tablet.png", 820)  # a tablet, upright
+        driver.quit()
+        driver = None
+        # The server stops cleanly on SIGTERM, and a sanitized one reports nothing.
+        server.terminate()
+        rc = server.wait(60 * SCALE)
+        server = None
+        out.seek(0)
+        log = out.read()
+        assert rc == 0, f"cloudrp serve exited {rc}:\n{log}"
+        assert "ERROR: AddressSanitizer" not in log and "runtime error:" not in log and \
+            "LeakSanitizer" not in log, f"sanitizer report from cloudrp serve:\n{log}"
         print(f"browser test passed: the sphere sliced into {layers} layers, paused at {at_pause}, completed")
         return 0
     finally:

@@ -65,6 +65,18 @@ class Server {
     }, 60s) && port_ > 0;
   }
 
+  // A server still running is stopped with SIGTERM; a sanitized one must have reported
+  // nothing (leaks are reported at exit).
+  ~Server() {
+    if (proc_->running()) {
+      proc_->kill(SIGTERM);
+      EXPECT_EQ(proc_->wait(60s), std::optional<int>(0)) << proc_->err();
+    }
+    EXPECT_FALSE(machine::testing::sanitizer_report(proc_->err())) << proc_->err();
+  }
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
   bool ready() const { return ready_; }
   int port() const { return port_; }
   Process& process() { return *proc_; }
