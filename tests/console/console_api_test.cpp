@@ -189,3 +189,35 @@ TEST(ConsoleApi, AFixedMachineGetsTheJobResampledAndThePlanSaysSo) {
 
 }  // namespace
 }  // namespace cloudrp::console::testing
+
+namespace cloudrp::console::testing {
+namespace {
+
+TEST(ConsoleApi, AMachineAtAUriIsDrivenOverItsLink) {
+  TempDir dir("console-api");
+  // The simulated machine as its own process on Modbus TCP, the console connecting to it.
+  Process sim({CLOUDRP_EXE, "sim", "--profile", (kProfiles / "sim-variable.yaml").string(), "--connect",
+               "tcp://127.0.0.1:0", "--state-dir", (dir.path / "sim").string(), "--layer-time-ms", "20",
+               "--ready-file", (dir.path / "ready").string()},
+              dir.path / "sim.out", dir.path / "sim.err");
+  ASSERT_TRUE(wait_until([&] { return !machine::testing::slurp(dir.path / "ready").empty(); }, 30s)) << sim.err();
+  std::string uri = machine::testing::slurp(dir.path / "ready");
+  while (!uri.empty() && std::isspace(static_cast<unsigned char>(uri.back()))) uri.pop_back();
+  Server s(dir.path / "state", 20, {"--connect", "sim-variable=" + uri});
+  ASSERT_TRUE(s.ready()) << s.err();
+  bool listed = false;
+  for (const json& m : s.get("/api/machines").body) listed = listed || (m["id"] == "sim-variable" && m["uri"] == uri);
+  EXPECT_TRUE(listed) << s.get("/api/machines").text;
+  const std::int64_t id = s.upload_ready("part.cli", cli_job(8, 0.1), "sim-variable");
+  ASSERT_NE(id, 0);
+  ASSERT_EQ(s.post(job_path(id, "start")).status, 200);
+  const json j = s.wait_state(id, "completed");
+  ASSERT_EQ(j["state"], "completed") << j;
+  // Built by that machine, each layer once (its build log, not the console's state).
+  EXPECT_EQ(builds_in_log(dir.path / "sim" / "build-log.jsonl", j["machine_job_id"], 8),
+            std::vector<std::size_t>(8, 1));
+  EXPECT_FALSE(fs::exists(s.state() / "machines" / "sim-variable"));
+}
+
+}  // namespace
+}  // namespace cloudrp::console::testing

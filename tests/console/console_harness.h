@@ -174,12 +174,12 @@ inline std::string cli_job(std::size_t n, double t, double cx = 50.0) {
   return write_cli_to_string(machine::testing::stack_of(std::vector<double>(n, t), 0.0, cx, 50.0));
 }
 
-// The embedded machine's build log (sim/machine_store.h): how many times each layer of the
+// A simulated machine's build log (sim/machine_store.h): how many times each layer of the
 // machine's job `machine_job_id` (the API's "machine_job_id") was built.
-inline std::vector<std::size_t> builds_per_layer(const fs::path& state, const std::string& machine,
-                                                 const std::string& machine_job_id, std::size_t layers) {
+inline std::vector<std::size_t> builds_in_log(const fs::path& build_log, const std::string& machine_job_id,
+                                              std::size_t layers) {
   std::vector<std::size_t> n(layers, 0);
-  std::istringstream in(machine::testing::slurp(state / "machines" / machine / "build-log.jsonl"));
+  std::istringstream in(machine::testing::slurp(build_log));
   std::string line;
   while (std::getline(in, line)) {
     const json j = json::parse(line, nullptr, false);
@@ -188,6 +188,12 @@ inline std::vector<std::size_t> builds_per_layer(const fs::path& state, const st
     if (k < layers) ++n[k];
   }
   return n;
+}
+
+// The same for the console's embedded machine `machine`.
+inline std::vector<std::size_t> builds_per_layer(const fs::path& state, const std::string& machine,
+                                                 const std::string& machine_job_id, std::size_t layers) {
+  return builds_in_log(state / "machines" / machine / "build-log.jsonl", machine_job_id, layers);
 }
 
 }  // namespace cloudrp::console::testing
