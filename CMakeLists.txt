@@ -44,7 +44,8 @@ if(CLOUDRP_FUZZ)
 endif()
 
 # One library per room; dependencies run one way:
-#   cloudrp (app) -> machine -> drivers, config, slicer(layer stack, scan vectors)
+#   cloudrp (app) -> console -> machine -> drivers, config, slicer(layer stack, scan vectors)
+#   console -> sim (the embedded machine)
 #   sim -> drivers/protocol, config, slicer(planar geometry, to check scan vectors)
 #   config uses slicer/vectors/scan_settings.h (plain figures, header only);
 #   slicer stands alone.
@@ -53,6 +54,7 @@ add_subdirectory(config)
 add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(machine)
+add_subdirectory(console)
 add_subdirectory(app)
 
 if(CLOUDRP_TESTS)
