@@ -93,10 +93,11 @@ def main():
         driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
         driver.get(url)
         q = lambda css: driver.find_element(By.CSS_SELECTOR, css)
-        wait("both machines", lambda: len(driver.find_elements(By.CSS_SELECTOR, "#machines .card")) == 2, 30)
+        shipped = len([f for f in os.listdir(os.path.join(SOURCE, "config", "profiles")) if f.endswith(".yaml")])
+        wait("every shipped machine", lambda: len(driver.find_elements(By.CSS_SELECTOR, "#machines .card")) == shipped, 30)
         wait("the machines read idle", lambda: driver.execute_script(
             "const c = [...document.querySelectorAll('#machines .card')];"
-            "return c.length == 2 && c.every(e => e.textContent.includes('state: idle'));"), 30)
+            "return c.length == arguments[0] && c.every(e => e.textContent.includes('state: idle'));", shipped), 30)
         q("#who").send_keys("ada" + Keys.TAB)
 
         # The keyboard: "n" goes to the file field.

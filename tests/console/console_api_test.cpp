@@ -16,16 +16,16 @@ TEST(ConsoleApi, ListsEachMachineOfTheProfilesWithItsKeys) {
   const Reply r = s.get("/api/machines");
   ASSERT_EQ(r.status, 200) << r.text;
   ASSERT_TRUE(r.body.is_array());
-  ASSERT_EQ(r.body.size(), 2u) << r.text;
+  ASSERT_EQ(r.body.size(), 3u) << r.text;  // config/profiles: sim-fixed, sim-laser, sim-variable
   std::set<std::string> ids;
   for (const json& m : r.body) {
     for (const char* k : {"id", "name", "uri", "state", "variable", "job"}) EXPECT_TRUE(m.contains(k)) << k << " " << m;
     ids.insert(m["id"].get<std::string>());
     EXPECT_EQ(m["uri"], "inproc");
     EXPECT_TRUE(m["job"].is_null());
-    EXPECT_EQ(m["variable"].get<bool>(), m["id"] == "sim-variable");
+    EXPECT_EQ(m["variable"].get<bool>(), m["id"] != "sim-fixed");
   }
-  EXPECT_EQ(ids, (std::set<std::string>{"sim-fixed", "sim-variable"}));
+  EXPECT_EQ(ids, (std::set<std::string>{"sim-fixed", "sim-laser", "sim-variable"}));
   // The machine's own state, read from it once it is polled.
   const bool idle = wait_until([&] {
     for (const json& m : s.get("/api/machines").body)
