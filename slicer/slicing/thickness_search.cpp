@@ -345,13 +345,71 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   };
   auto region = std::make_unique<RegionIndex>(c.contours);
   c.ok = judge(c.contours, *region);
+  auto apply_moves = [&] {
+    // A wall at the surface's mid-height crossing is not the best wall over a curved slab
+    // (a sphere's slab near its equator bulges past it). Where the miss is one a move of
+    // ε/2 can make up, each vertex goes to its own best place against the scanned
+    // surface's planes (wall_centring.h) and the candidate is judged again; if a wall still
+    // fails, the unmoved region is moved as a whole the way the failure asks, by ε/4 then
+    // ε/2.
+    if (!c.ok && p_.scan && !c.contours.empty() && miss <= 1.5 * p_.tol) {
+      WallCentringParams wp;
+      wp.max_move = 0.5 * p_.tol;
+      wp.reach = 3.0 * p_.tol;
+      wp.height_step = 0.5 * p_.tol;
+      wp.spacing = p_.tol;
+      wp.simplify_tol = p_.tol / 16;
+      Paths centred = centre_walls(c.contours, z_, zt, *p_.scan, wp);
+      if (p_.sliver_width > 0) centred = drop_slivers(centred, p_.sliver_width);
+      if (!contour_problems(centred, 1).empty()) centred = separate_touching(centred);
+      auto centred_region = std::make_unique<RegionIndex>(centred);
+      // What the unmoved walls' judgement found, kept for the moves below and the report.
+      const int unmoved_direction = direction;
+      LayerSurfaceError unmoved_part = c.part;
+      std::vector<std::size_t> unmoved_pending = c.pending;
+      const bool centred_ok = judge(centred, *centred_region);
+      if (trace_) {
+        const SurfacePatchError pe = c.part.all();
+        std::fprintf(stderr, "    centred t=%.4f -> %s part %.4f at (%.3f %.3f %.3f) walls %.4f bottom %.4f\n", c.t,
+                     centred_ok ? "holds" : "fails", pe.worst, pe.where.x(), pe.where.y(), pe.where.z(),
+                     c.part.walls.worst, c.part.bottom_cap.worst);
+      }
+      if (centred_ok) {
+        c.contours = std::move(centred);
+        region = std::move(centred_region);
+        c.ok = true;
+      } else {
+        direction = unmoved_direction;
+        c.part = std::move(unmoved_part);
+        c.pending = std::move(unmoved_pending);
+      }
+    }
+    if (!c.ok && direction != 0 && !c.contours.empty()) {
+      const double sign = direction;
+      const Paths unmoved = c.contours;
+      for (const double f : {0.25, 0.5}) {
+        Paths moved = offset_region(unmoved, sign * f * p_.tol);
+        if (p_.sliver_width > 0) moved = drop_slivers(moved, p_.sliver_width);
+        auto moved_region = std::make_unique<RegionIndex>(moved);
+        if (judge(moved, *moved_region)) {
+          c.contours = std::move(moved);
+          region = std::move(moved_region);
+          c.ok = true;
+          break;
+        }
+        if (direction != sign) break;  // overshot: the other half now fails the other way
+      }
+      if (!c.ok) c.ok = judge(c.contours, *region);  // the figures of the unmoved walls
+    }
+  };
+  apply_moves();
   // The second reading of the same wall points (band_walls.h): the region their band
   // encloses, for a scan whose loops the ordering broke or rounded (a crease). Tried
   // where the layer is down to the minimum thickness (where the search would otherwise
-  // give up) and the first reading misses by at most 1.5ε (a wall read better can make
-  // that up): the reading costs raster passes over the slab's extent, too much for
-  // every candidate. Kept if it holds, or if it misses by less (the moves below then
-  // start from it).
+  // give up) and the first reading, moved as above, still misses by at most 1.5ε: the
+  // reading costs raster passes over the slab's extent, too much for every candidate.
+  // It gets the same moves; kept only if it holds, else the first reading stands with
+  // its figures.
   if (!c.ok && p_.scan && p_.band_walls && slab.fit.size() >= 8 && miss <= 1.5 * p_.tol &&
       c.t <= 1.5 * p_.min_layer) {
     const std::array<double, 4> window{z_, zt, hp.reach_below, hp.reach_above};
@@ -374,87 +432,34 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
       band_cache_.emplace(window, band);
     }
     if (!band.empty()) {
-      CapDemands band_caps;
-      Paths band_region = region_from_walls(band, &band_caps);
-      auto band_index = std::make_unique<RegionIndex>(band_region);
-      const int first_direction = direction;
-      const double first_miss = miss;
+      Paths first_contours = std::move(c.contours);
+      std::unique_ptr<RegionIndex> first_region = std::move(region);
       LayerSurfaceError first_part = c.part;
       std::vector<std::size_t> first_pending = c.pending;
+      const int first_direction = direction;
+      const double first_miss = miss;
       const std::size_t first_failed_at = failed_at;
-      const bool band_ok = judge(band_region, *band_index);
+      CapDemands band_caps;
+      c.contours = region_from_walls(band, &band_caps);
+      region = std::make_unique<RegionIndex>(c.contours);
+      c.ok = judge(c.contours, *region);
+      apply_moves();
       if (trace_)
-        std::fprintf(stderr, "    band t=%.4f loops=%zu -> %s miss %.4f (first %.4f)\n", c.t, band_region.size(),
-                     band_ok ? "holds" : "fails", band_ok ? 0.0 : miss, first_miss);
-      if (band_ok || miss < first_miss) {
-        c.contours = std::move(band_region);
-        region = std::move(band_index);
+        std::fprintf(stderr, "    band t=%.4f loops=%zu -> %s (first reading misses %.4f)\n", c.t, c.contours.size(),
+                     c.ok ? "holds" : "fails", first_miss);
+      if (c.ok) {
         walls = std::move(band);
         caps = std::move(band_caps);
-        c.ok = band_ok;
       } else {
-        direction = first_direction;
-        miss = first_miss;
+        c.contours = std::move(first_contours);
+        region = std::move(first_region);
         c.part = std::move(first_part);
         c.pending = std::move(first_pending);
+        direction = first_direction;
+        miss = first_miss;
         failed_at = first_failed_at;
       }
     }
-  }
-  // A wall at the surface's mid-height crossing is not the best wall over a curved slab
-  // (a sphere's slab near its equator bulges past it). Where the miss is one a move of
-  // ε/2 can make up, each vertex goes to its own best place against the scanned
-  // surface's planes (wall_centring.h) and the candidate is judged again; if a wall still
-  // fails, the unmoved region is moved as a whole the way the failure asks, by ε/4 then
-  // ε/2.
-  if (!c.ok && p_.scan && !c.contours.empty() && miss <= 1.5 * p_.tol) {
-    WallCentringParams wp;
-    wp.max_move = 0.5 * p_.tol;
-    wp.reach = 3.0 * p_.tol;
-    wp.height_step = 0.5 * p_.tol;
-    wp.spacing = p_.tol;
-    wp.simplify_tol = p_.tol / 16;
-    Paths centred = centre_walls(c.contours, z_, zt, *p_.scan, wp);
-    if (p_.sliver_width > 0) centred = drop_slivers(centred, p_.sliver_width);
-    if (!contour_problems(centred, 1).empty()) centred = separate_touching(centred);
-    auto centred_region = std::make_unique<RegionIndex>(centred);
-    // What the unmoved walls' judgement found, kept for the moves below and the report.
-    const int unmoved_direction = direction;
-    LayerSurfaceError unmoved_part = c.part;
-    std::vector<std::size_t> unmoved_pending = c.pending;
-    const bool centred_ok = judge(centred, *centred_region);
-    if (trace_) {
-      const SurfacePatchError pe = c.part.all();
-      std::fprintf(stderr, "    centred t=%.4f -> %s part %.4f at (%.3f %.3f %.3f) walls %.4f bottom %.4f\n", c.t,
-                   centred_ok ? "holds" : "fails", pe.worst, pe.where.x(), pe.where.y(), pe.where.z(),
-                   c.part.walls.worst, c.part.bottom_cap.worst);
-    }
-    if (centred_ok) {
-      c.contours = std::move(centred);
-      region = std::move(centred_region);
-      c.ok = true;
-    } else {
-      direction = unmoved_direction;
-      c.part = std::move(unmoved_part);
-      c.pending = std::move(unmoved_pending);
-    }
-  }
-  if (!c.ok && direction != 0 && !c.contours.empty()) {
-    const double sign = direction;
-    const Paths unmoved = c.contours;
-    for (const double f : {0.25, 0.5}) {
-      Paths moved = offset_region(unmoved, sign * f * p_.tol);
-      if (p_.sliver_width > 0) moved = drop_slivers(moved, p_.sliver_width);
-      auto moved_region = std::make_unique<RegionIndex>(moved);
-      if (judge(moved, *moved_region)) {
-        c.contours = std::move(moved);
-        region = std::move(moved_region);
-        c.ok = true;
-        break;
-      }
-      if (direction != sign) break;  // overshot: the other half now fails the other way
-    }
-    if (!c.ok) c.ok = judge(c.contours, *region);  // the figures of the unmoved walls
   }
   if (trace_) {
     const SurfacePatchError pe = c.part.all();
