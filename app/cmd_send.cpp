@@ -35,6 +35,7 @@
 #include "machine/plan_job.h"
 #include "machine/probe_machine.h"
 #include "machine/spec_from_profile.h"
+#include "machine/wire_check.h"
 #include "sim/sim_machine.h"
 #include "slicer/layers/read_cli.h"
 
