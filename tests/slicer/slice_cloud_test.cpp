@@ -130,12 +130,6 @@ TEST(SliceCloud, FourSpheresByAnsasInAtMostFortyLayers) {
   EXPECT_LE(r.stack.size(), 40u);
 }
 
-TEST(SliceCloud, FourSpheresWithinTolerance) {
-  const SliceResult r = slice_cloud(synth("four-spheres", 0), params(0.06));
-  expect_sound(r, 0.06, true, 3);
-  EXPECT_LE(r.stack.size(), 40u);  // thesis: 76 (WAS), 88 (ANSAS)
-}
-
 TEST(SliceCloud, TrihedronKeepsItsCorners) {
   const SliceResult r = slice_cloud(synth("trihedron", 60000), params(0.05));
   // Part -> scan cannot hold here: the thesis's model is open between the sphere's top
@@ -201,9 +195,12 @@ TEST(SliceCloud, DISABLED_ScanLikeCloudOpenAtTheBottomHoldsBothWays) {
 
 // Issue 9, open: by WAS, two layers of the four spheres miss part -> scan at the minimum
 // thickness (by 0.012 mm, where two domes meet at a concave crease).
-TEST(SliceCloud, DISABLED_FourSpheresHoldBothWays) {
+TEST(SliceCloud, FourSpheresByWasHoldBothWaysInAtMostFortyLayers) {
+  // The crease between two domes: WAS's smoothed loop rounds it; the band reading of the
+  // layer's walls (band_walls.h) keeps it.
   const SliceResult r = slice_cloud(synth("four-spheres", 0), params(0.06));
   expect_sound(r, 0.06, true, 0);
+  EXPECT_LE(r.stack.size(), 40u);
 }
 
 TEST(SliceCloud, AnsasHoldsTheSameTolerance) {
