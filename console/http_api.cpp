@@ -52,10 +52,19 @@ httplib::Server::Handler guarded(F f) {
   };
 }
 
+// Compared in time independent of where the strings first differ (no timing oracle for
+// the token's prefix); only the length shows.
+bool same_secret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
 bool token_ok(const httplib::Request& req, const std::string& token) {
   const std::string auth = req.get_header_value("Authorization");
-  if (auth == "Bearer " + token) return true;
-  return req.has_param("token") && req.get_param_value("token") == token;
+  if (same_secret(auth, "Bearer " + token)) return true;
+  return req.has_param("token") && same_secret(req.get_param_value("token"), token);
 }
 
 }  // namespace
