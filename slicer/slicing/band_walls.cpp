@@ -293,15 +293,14 @@ Paths band_walls(const std::vector<Eigen::Vector2d>& fit, const BandWallsParams&
   // The smallest radius that closes the bands gives material; the next may close the band
   // of a hole as well (one loop more), or join two walls (fewer).
   Paths best;
+  bool found = false;  // a radius gave material: the next one is the last tried
   for (double radius = r0; radius <= r_max * (1 + 1e-9); radius *= 2.0) {
     const int r = std::max(1, static_cast<int>(std::lround(radius / grid.cell())));
     Paths material = material_at_radius(grid, r, p.tol);
-    if (!(material_area(material) > p.tol * p.tol)) continue;
-    // The first radius that gives material, and the next one in case it closes a hole's
-    // band too.
-    const bool first = best.empty();
-    if (material.size() > best.size()) best = std::move(material);
-    if (!first) break;
+    const bool has_material = material_area(material) > p.tol * p.tol;
+    if (has_material && material.size() > best.size()) best = std::move(material);
+    if (found) break;
+    found = has_material;
   }
   return best;
 }
