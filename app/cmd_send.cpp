@@ -24,7 +24,6 @@
 #include "drivers/in_process_link.h"
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
-#include "drivers/protocol/register_map.h"
 #include "drivers/protocol/state_dir_lock.h"
 #include "machine/build_plan.h"
 #include "machine/job_error.h"
