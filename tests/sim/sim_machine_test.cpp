@@ -129,6 +129,13 @@ TEST(SimMachine, EveryJobChangingWriteNeedsTheOwnersTokenWhichNoRegisterShows) {
   drivers::MachineClient owner(*link);
   owner.begin_job(42, token, 3);
   owner.send_layer(0, layers[0]);
+  // The worker thread takes layer 0 up on its own time (register 33 goes from "none" to
+  // 0): wait for it, so that no register moves between the images compared below.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (protocol::get_u32(&m.read(9, reg::building, 2).values[0]) != 0u &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(protocol::get_u32(&m.read(9, reg::building, 2).values[0]), 0u);
   const auto image = [&] { return m.read(9, 0, reg::readable_end).values; };
   const auto before = image();
   for (std::size_t i = 0; i + 4 <= before.size(); ++i) EXPECT_NE(protocol::get_u64(&before[i]), token) << i;
