@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <cmath>
 
 #include "slicer/geometry/region_index.h"
@@ -158,11 +159,35 @@ void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double
 }
 
 // Merge per-task results in task order: deterministic whatever the scheduling.
-SurfacePatchError merge_all(const std::vector<SurfacePatchError>& parts) {
+SurfacePatchError merge_all(const std::vector<SurfacePatchError>& parts, std::size_t end) {
   SurfacePatchError e;
-  for (const SurfacePatchError& p : parts) e.merge(p);
+  for (std::size_t i = 0; i < std::min(end, parts.size()); ++i) e.merge(parts[i]);
   return e;
 }
+
+// Stopping at the first sample beyond ε, deterministically: each task stops at its own
+// first (its cells run in order), a task after the first task known to have one is
+// skipped, and only the tasks up to the first that has one are merged. Every task before
+// it ran to its end (none is skipped that comes before a failing one), so the figures do
+// not depend on which thread ran what.
+class FirstFailure {
+ public:
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  bool skip(std::size_t task) const { return task > first_.load(std::memory_order_relaxed); }
+  void failed(std::size_t task) {
+    std::size_t seen = first_.load(std::memory_order_relaxed);
+    while (task < seen && !first_.compare_exchange_weak(seen, task, std::memory_order_relaxed)) {
+    }
+  }
+  // One past the last task whose result counts.
+  std::size_t end() const {
+    const std::size_t f = first_.load();
+    return f == kNone ? kNone : f + 1;
+  }
+
+ private:
+  std::atomic<std::size_t> first_{kNone};
+};
 
 }  // namespace
 
@@ -189,17 +214,21 @@ SurfacePatchError wall_error(const Paths& region, double z_bottom, double z_top,
   }
   const std::size_t nz = static_cast<std::size_t>(std::ceil((z_top - z_bottom) / h));
   std::vector<SurfacePatchError> parts(tasks.size());
-  std::atomic<bool> stop{false};
+  FirstFailure first;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& b) {
-                      for (std::size_t i = b.begin(); i < b.end(); ++i)
-                        for (std::size_t j = 0; j < nz; ++j) {
+                      for (std::size_t i = b.begin(); i < b.end(); ++i) {
+                        if (r.stop && first.skip(i)) return;
+                        std::atomic<bool> stop{false};  // this task's own
+                        for (std::size_t j = 0; j < nz && !(r.stop && stop.load()); ++j) {
                           const double z0 = z_bottom + (z_top - z_bottom) * static_cast<double>(j) / static_cast<double>(nz);
                           const double z1 = z_bottom + (z_top - z_bottom) * static_cast<double>(j + 1) / static_cast<double>(nz);
                           wall_cell(loops[tasks[i].loop], tasks[i].s0, tasks[i].s1, z0, z1, scan, r, stop, parts[i]);
                         }
+                        if (stop.load()) first.failed(i);
+                      }
                     });
-  return merge_all(parts);
+  return merge_all(parts, r.stop ? first.end() : parts.size());
 }
 
 SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
@@ -219,14 +248,18 @@ SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
   const std::size_t nx = static_cast<std::size_t>(std::ceil((hi.x() - lo.x()) / h)) + 1;
   const std::size_t ny = static_cast<std::size_t>(std::ceil((hi.y() - lo.y()) / h)) + 1;
   std::vector<SurfacePatchError> parts(ny);
-  std::atomic<bool> stop{false};
+  FirstFailure first;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny, 4), [&](const tbb::blocked_range<std::size_t>& b) {
-    for (std::size_t j = b.begin(); j < b.end(); ++j)
-      for (std::size_t i = 0; i < nx; ++i)
+    for (std::size_t j = b.begin(); j < b.end(); ++j) {
+      if (r.stop && first.skip(j)) return;
+      std::atomic<bool> stop{false};  // this row's own
+      for (std::size_t i = 0; i < nx && !(r.stop && stop.load()); ++i)
         cap_cell(index, lo + Eigen::Vector2d((static_cast<double>(i) + 0.5) * h, (static_cast<double>(j) + 0.5) * h), h, z,
                  scan, r, stop, parts[j]);
+      if (stop.load()) first.failed(j);
+    }
   });
-  return merge_all(parts);
+  return merge_all(parts, r.stop ? first.end() : parts.size());
 }
 
 LayerSurfaceError layer_surface_error(const Paths& below, const Paths& region, double z_bottom,

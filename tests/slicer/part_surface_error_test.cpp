@@ -6,6 +6,7 @@
 #include "slicer/error/part_surface_error.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <vector>
@@ -239,6 +240,33 @@ TEST(PartSurfaceError, StopAtFirstStillFails) {
   EXPECT_FALSE(e.all().holds(kEps));
   const LayerSurfaceError ok = layer_surface_error({disc(kR)}, {disc(kR)}, 2.0, 2.1, false, scan, p);
   EXPECT_TRUE(ok.all().holds(kEps));
+}
+
+// The search moves a wall by where the first failing sample lies, so which sample that is
+// must not depend on the threads: a wall 0.3 mm out everywhere and a cap beyond ε over a
+// ring give the same first failure, figure for figure, on one thread and on four, run
+// after run.
+TEST(PartSurfaceError, StopAtFirstFindsTheSameSampleWhateverTheThreads) {
+  const CloudPoints pts = closed_cylinder();
+  const ScanSurface scan(pts);
+  PartSurfaceParams p = params();
+  p.stop_at_first = true;
+  auto run = [&](int threads, const Paths& below, const Paths& region) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return layer_surface_error(below, region, 2.0, 2.1, false, scan, p);
+  };
+  const Paths inside{disc(kR - 0.3)}, outside{disc(kR + 0.3)}, exact{disc(kR)};
+  for (const auto& [below, region] : {std::pair{exact, outside}, std::pair{inside, exact}}) {
+    const LayerSurfaceError one = run(1, below, region);
+    ASSERT_FALSE(one.all().holds(kEps));
+    for (int k = 0; k < 5; ++k) {
+      const LayerSurfaceError four = run(4, below, region);
+      EXPECT_EQ(four.all().worst, one.all().worst);
+      EXPECT_EQ(four.all().where, one.all().where);
+      EXPECT_EQ(four.all().area, one.all().area);
+      EXPECT_EQ(four.all().area_over, one.all().area_over);
+    }
+  }
 }
 
 }  // namespace
