@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <unordered_map>
@@ -99,17 +100,24 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
     return false;
   };
   // The slab from the top down (without a cap above, its top points fail first), then
-  // the points the layer below left to this one.
+  // the points the layer below left to this one. The point reported is the first that
+  // fails in that order, whatever the threads did: the search moves the walls by where it
+  // lies, and must not depend on scheduling. (A block past a known failure stops; blocks
+  // before it finish.)
   const std::size_t n = r.size(), m = pending_.size();
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::atomic<std::size_t> first_failure{kNone};  // in scan order j
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n + m, 1024),
                     [&](const tbb::blocked_range<std::size_t>& b) {
                       std::vector<std::size_t> local;
                       for (std::size_t j = b.begin(); j < b.end(); ++j) {
-                        if (failed.load(std::memory_order_relaxed)) return;
+                        if (j > first_failure.load(std::memory_order_relaxed)) return;
                         const std::size_t i = j < n ? r.end - 1 - j : pending_[j - n];
                         if (!check(i, local)) {
                           failed.store(true, std::memory_order_relaxed);
-                          failed_at = i;
+                          std::size_t seen = first_failure.load(std::memory_order_relaxed);
+                          while (j < seen && !first_failure.compare_exchange_weak(seen, j, std::memory_order_relaxed)) {
+                          }
                           return;
                         }
                       }
@@ -118,7 +126,11 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
                         pending.insert(pending.end(), local.begin(), local.end());
                       }
                     });
-  if (failed.load()) return false;
+  if (failed.load()) {
+    const std::size_t j = first_failure.load();
+    failed_at = j < n ? r.end - 1 - j : pending_[j - n];
+    return false;
+  }
   std::sort(pending.begin(), pending.end());
   return true;
 }
@@ -240,16 +252,22 @@ Paths ThicknessSearch::fill_enclosed_holes(const Paths& region, double z_top, bo
   return region_union(region, fill);
 }
 
-ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) const {
-  Candidate c;
+std::pair<double, bool> ThicknessSearch::candidate_top(double t) const {
   const double zmax = cloud_.z_max();
   double zt = snap_top(z_ + t, false);
   if (zt - z_ < p_.min_layer - 1e-12) zt = snap_top(z_ + p_.min_layer, true);
   // A top within ε under the highest point is the top: the points above it are held by
   // its top cap (holds() measures them), and a top cap at the very highest point would
   // stand a rim's height above a dome's surface.
-  c.top = zt >= zmax - p_.tol;
+  const bool top = zt >= zmax - p_.tol;
   if (zt >= zmax) zt = snap_top(std::max(zmax, z_ + p_.min_layer), true);
+  return {zt, top};
+}
+
+ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) const {
+  Candidate c;
+  const auto [zt, top] = candidate_top(t);
+  c.top = top;
   c.z_top = zt;
   c.t = zt - z_;
 
@@ -496,18 +514,34 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   const double t_rough = rough_thickness(t_cap);
   out.rough_thickness = t_rough;
   std::size_t evals = 0;
+  // A candidate is a pure function of its top while this layer is sized (the stack below,
+  // its pending points and `strict` stay put), and the steps below ask for the same top
+  // more than once (the start at the minimum, then "the minimum" again; a step grid that
+  // rounds two thicknesses to one top): each top is judged once.
+  std::map<double, Candidate> judged;
+  auto known = [&](double t) { return judged.find(candidate_top(t).first); };
   // Candidates are judged two at a time, in parallel: the same two whatever the thread
   // count, so the result does not depend on it.
+  auto eval1 = [&](double t) {
+    auto it = known(t);
+    if (it == judged.end()) {
+      ++evals;
+      Candidate c = evaluate(t, strict);
+      it = judged.emplace(c.z_top, std::move(c)).first;
+    }
+    return it->second;
+  };
   auto eval2 = [&](double ta, double tb) {
+    if (known(ta) != judged.end() || known(tb) != judged.end() ||
+        candidate_top(ta).first == candidate_top(tb).first)
+      return std::pair<Candidate, Candidate>{eval1(ta), eval1(tb)};
     evals += 2;
     std::pair<Candidate, Candidate> r;
     tbb::parallel_invoke([&] { r.first = evaluate(ta, strict); },
                          [&] { r.second = evaluate(tb, strict); });
+    judged.emplace(r.first.z_top, r.first);
+    judged.emplace(r.second.z_top, r.second);
     return r;
-  };
-  auto eval1 = [&](double t) {
-    ++evals;
-    return evaluate(t, strict);
   };
 
   // Start from the rough thickness and the last layer's (the thicker one first):

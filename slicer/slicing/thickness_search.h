@@ -49,6 +49,7 @@
 #include <map>
 #include <mutex>
 #include <span>
+#include <utility>
 #include <limits>
 #include <vector>
 
@@ -123,6 +124,9 @@ class ThicknessSearch {
     std::vector<std::size_t> pending_out;  // what it leaves to the next
   };
   double snap_top(double z_top, bool up) const;
+  // The top (mm) a candidate of thickness t gets on z_ (snapped to the step, at least the
+  // minimum), and whether it is the top layer.
+  std::pair<double, bool> candidate_top(double t) const;
   double rough_thickness(double t_max) const;
   // Judge a candidate thickness for the layer on z_: const, so several run at once.
   Candidate evaluate(double t, bool strict) const;
