@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "slicer/geometry/clean_contours.h"
+#include "slicer/geometry/distance_transform.h"
 #include "slicer/geometry/raster_region.h"
 #include "slicer/geometry/region_ops.h"
 #include "slicer/slicing/sort_loops.h"
@@ -19,51 +20,6 @@ double material_area(const Paths& region) {
   double a = 0.0;
   for (const Path& p : region) a += signed_area_mm2(p);
   return a;
-}
-
-// Squared Euclidean distance transform, in cells² (Felzenszwalb & Huttenlocher 2012):
-// for each cell the squared distance to the nearest cell with src != 0 (a large value
-// where there is none). Separable: one exact 1D pass per row, then per column.
-std::vector<double> squared_distance(const std::vector<std::uint8_t>& src, int nx, int ny) {
-  constexpr double kFar = 1e20;
-  std::vector<double> d(src.size());
-  for (std::size_t i = 0; i < src.size(); ++i) d[i] = src[i] ? 0.0 : kFar;
-  const int n_max = std::max(nx, ny);
-  std::vector<double> f(n_max), out(n_max), z(n_max + 1);
-  std::vector<int> v(n_max);
-  auto pass = [&](int n) {  // lower envelope of parabolas over f[0..n)
-    int k = 0;
-    v[0] = 0;
-    z[0] = -kFar;
-    z[1] = kFar;
-    for (int q = 1; q < n; ++q) {
-      double sq = ((f[q] + q * static_cast<double>(q)) - (f[v[k]] + v[k] * static_cast<double>(v[k]))) / (2.0 * (q - v[k]));
-      while (sq <= z[k]) {
-        --k;
-        sq = ((f[q] + q * static_cast<double>(q)) - (f[v[k]] + v[k] * static_cast<double>(v[k]))) / (2.0 * (q - v[k]));
-      }
-      ++k;
-      v[k] = q;
-      z[k] = sq;
-      z[k + 1] = kFar;
-    }
-    k = 0;
-    for (int q = 0; q < n; ++q) {
-      while (z[k + 1] < q) ++k;
-      out[q] = (q - v[k]) * static_cast<double>(q - v[k]) + f[v[k]];
-    }
-  };
-  for (int y = 0; y < ny; ++y) {
-    for (int x = 0; x < nx; ++x) f[x] = d[static_cast<std::size_t>(y) * nx + x];
-    pass(nx);
-    for (int x = 0; x < nx; ++x) d[static_cast<std::size_t>(y) * nx + x] = out[x];
-  }
-  for (int x = 0; x < nx; ++x) {
-    for (int y = 0; y < ny; ++y) f[y] = d[static_cast<std::size_t>(y) * nx + x];
-    pass(ny);
-    for (int y = 0; y < ny; ++y) d[static_cast<std::size_t>(y) * nx + x] = out[y];
-  }
-  return d;
 }
 
 // A grid of cells over the wall points (ε/4, at most ~4M cells, as raster_region), the
@@ -107,7 +63,7 @@ class BandGrid {
     if (seed_distance_.empty()) {
       std::vector<std::uint8_t> seeds(size(), 0);
       for (const auto& [x, y] : seeds_) seeds[at(x, y)] = 1;
-      seed_distance_ = squared_distance(seeds, nx_, ny_);
+      seed_distance_ = squared_distance_cells(seeds, nx_, ny_);
     }
     std::vector<std::uint8_t> on(size(), 0);
     const double r2 = static_cast<double>(r) * r;
@@ -119,7 +75,7 @@ class BandGrid {
   std::vector<std::uint8_t> erode(const std::vector<std::uint8_t>& region, int r) const {
     std::vector<std::uint8_t> outside(size());
     for (std::size_t i = 0; i < size(); ++i) outside[i] = !region[i];
-    const std::vector<double> d = squared_distance(outside, nx_, ny_);
+    const std::vector<double> d = squared_distance_cells(outside, nx_, ny_);
     std::vector<std::uint8_t> out(size());
     const double r2 = static_cast<double>(r) * r;
     for (std::size_t i = 0; i < size(); ++i) out[i] = d[i] > r2;
