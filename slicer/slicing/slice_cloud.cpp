@@ -112,6 +112,10 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.slope_shift = shift;
   tp.sliver_width = 0.5 * params.tol;
   tp.band_walls = true;
+  // Through-holes: no point within 4 spacings of a column. With random sampling at
+  // median spacing s (density ln 2 / (π s²)), a disc of radius 4s holds 11 points on
+  // average; one face leaves it empty with probability e^-11 (2e-5 per cell).
+  tp.through_hole_reach = std::max(4.0 * res.spacing, tp.contour.cap_cell);
 
   t0 = std::chrono::steady_clock::now();
   ThicknessSearch search(sorted, std::move(flat), tp, 0.0);

@@ -3,6 +3,7 @@
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/geometry/region_ops.h"
 #include "slicer/slicing/band_walls.h"
+#include "slicer/slicing/empty_columns.h"
 #include "slicer/slicing/wall_centring.h"
 
 #include <fmt/format.h>
@@ -29,6 +30,7 @@ ThicknessSearch::ThicknessSearch(const ZSortedCloud& cloud, std::vector<std::uin
       columns_(cloud, params.contour.cap_cell),
       trace_(std::getenv("CLOUDRP_TRACE_SEARCH") != nullptr) {
   solid_.set_platform(z_platform);
+  if (p_.through_hole_reach > 0) through_holes_ = empty_columns(cloud, p_.contour.cap_cell, p_.through_hole_reach);
 }
 
 double ThicknessSearch::snap_top(double z_top, bool up) const {
@@ -318,6 +320,9 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
                     : add_cap_regions(wall_loops, *demands, p_.contour);
     if (!contour_problems(out, 1).empty()) out = separate_touching(out);
     out = fill_enclosed_holes(out, zt, c.top);
+    // No material over a through-hole (a ring's lowest slab closes its walls around the
+    // whole ring).
+    if (!through_holes_.empty()) out = region_difference(out, through_holes_);
     if (p_.sliver_width > 0) out = drop_slivers(out, p_.sliver_width);
     return out;
   };

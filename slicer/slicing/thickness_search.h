@@ -80,6 +80,8 @@ struct ThicknessSearchParams {
   const ScanSurface* scan = nullptr;
   double sliver_width = 0.0;        // loops of mean width 2·area/perimeter under this go, mm
   bool band_walls = false;          // a failing candidate's walls read again by area (band_walls.h)
+  double through_hole_reach = 0.0;  // > 0: regions cut back from the cloud's through-holes,
+                                    // empty_columns(cloud, cap_cell, this) (empty_columns.h), mm
   std::span<const Eigen::Vector2f> slope_shift;  // per sorted index (slope_shift.h); may be empty
 };
 
@@ -150,6 +152,7 @@ class ThicknessSearch {
   double t_limit_ = std::numeric_limits<double>::infinity();  // a backtrack's cap on the next size_layer, mm
   LayeredSolid solid_;
   std::vector<Paths> regions_;
+  Paths through_holes_;                 // empty_columns(): no material there in any layer
   ColumnExtent columns_;                // lowest and highest point per column (holes)          // the contours of solid_'s layers (caps need them)
   bool trace_ = false;                  // CLOUDRP_TRACE_SEARCH: one line per candidate on stderr
   // The band reading of a slab's walls (band_walls.h), by slab and fit window, mm: a

@@ -16,6 +16,7 @@
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/geometry/contour_validity.h"
+#include "slicer/geometry/region_index.h"
 #include "slicer/synth/synth_shape.h"
 #include "tests/support/brute_force_geometry.h"
 
@@ -171,6 +172,21 @@ TEST(SliceCloud, TorusMiddleLayersHaveAnOuterLoopAndAHole) {
   const Layer& l = r.stack.layers[mid];
   EXPECT_EQ(l.contours.size(), 2u);
   EXPECT_EQ(holes(l), 1u);
+}
+
+TEST(SliceCloud, TorusByAnsasNoLayerFillsTheHole) {
+  // The ring's lowest slab: ANSAS's walk closes one loop around the whole ring there,
+  // and the region it encloses covered the hole. No vertical line through the hole
+  // meets the scan (empty_columns.h): no layer holds material on the torus's axis.
+  SliceParams p = params(0.06);
+  p.method = ContourMethod::ansas;
+  const SliceResult r = slice_cloud(synth("torus", 60000), p);
+  ASSERT_FALSE(r.stack.layers.empty());
+  for (std::size_t k = 0; k < r.stack.size(); ++k) {
+    const RegionIndex region(contour_paths(r.stack.layers[k]));
+    EXPECT_FALSE(region.contains({0.0, 0.0})) << "layer " << k;
+    EXPECT_FALSE(region.contains({1.0, 0.0})) << "layer " << k;  // 0.4 mm inside the bore (R 2, r 0.6)
+  }
 }
 
 TEST(SliceCloud, BlockWithHoleAndStepFlatFacesHold) {
