@@ -88,7 +88,6 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
   // Strict (after a backtrack): only flat points may wait for the next layer's cap — a
   // near-horizontal surface needs that cap whatever this layer's thickness.
   const bool may_defer = !top;
-  std::atomic<bool> failed{false};
   std::mutex mu;
   pending.clear();
   // A point fails, or is deferred to the next layer when only a cap on this layer's top
@@ -116,7 +115,6 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
                         if (j > first_failure.load(std::memory_order_relaxed)) return;
                         const std::size_t i = j < n ? r.end - 1 - j : pending_[j - n];
                         if (!check(i, local)) {
-                          failed.store(true, std::memory_order_relaxed);
                           std::size_t seen = first_failure.load(std::memory_order_relaxed);
                           while (j < seen && !first_failure.compare_exchange_weak(seen, j, std::memory_order_relaxed)) {
                           }
@@ -128,8 +126,7 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
                         pending.insert(pending.end(), local.begin(), local.end());
                       }
                     });
-  if (failed.load()) {
-    const std::size_t j = first_failure.load();
+  if (const std::size_t j = first_failure.load(); j != kNone) {
     failed_at = j < n ? r.end - 1 - j : pending_[j - n];
     return false;
   }
