@@ -159,16 +159,4 @@ AnsasContours ansas_contours(const Eigen::Ref<const Eigen::Matrix<double, Eigen:
   return ansas_contours(v, epsilon, spacing, params);
 }
 
-Paths to_paths(const std::vector<std::vector<Vec2>>& loops) {
-  Paths out;
-  out.reserve(loops.size());
-  for (const auto& l : loops) {
-    Path path;
-    path.reserve(l.size());
-    for (const auto& q : l) path.push_back(to_point(q.x(), q.y()));
-    out.push_back(std::move(path));
-  }
-  return out;
-}
-
 }  // namespace cloudrp::ansas

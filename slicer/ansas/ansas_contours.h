@@ -99,7 +99,4 @@ AnsasContours ansas_contours(const std::vector<Eigen::Vector2d>& pts, double eps
 AnsasContours ansas_contours(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 2>>& pts,
                              double epsilon, double spacing, const AnsasParams& params = {});
 
-// Loops in fixed-point nanometres (coord.h); throws std::range_error out of range.
-Paths to_paths(const std::vector<std::vector<Eigen::Vector2d>>& loops);
-
 }  // namespace cloudrp::ansas

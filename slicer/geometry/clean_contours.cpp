@@ -84,4 +84,16 @@ Paths clean_contours(const std::vector<Loop2d>& loops, const CleanContoursParams
   return out;
 }
 
+Paths to_paths(const std::vector<Loop2d>& loops) {
+  Paths out;
+  out.reserve(loops.size());
+  for (const Loop2d& l : loops) {
+    Path path;
+    path.reserve(l.size());
+    for (const Eigen::Vector2d& q : l) path.push_back(to_point(q.x(), q.y()));
+    out.push_back(std::move(path));
+  }
+  return out;
+}
+
 }  // namespace cloudrp

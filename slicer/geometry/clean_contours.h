@@ -22,6 +22,10 @@ namespace cloudrp {
 
 using Loop2d = std::vector<Eigen::Vector2d>;  // closed loop, mm, first vertex not repeated
 
+// The loops in fixed-point nanometres (coord.h), vertex for vertex, as they are (no
+// cleaning); throws std::range_error out of range.
+Paths to_paths(const std::vector<Loop2d>& loops);
+
 struct CleanContoursParams {
   double min_area_mm2 = 0.0;  // output polygons smaller than this are dropped
 };

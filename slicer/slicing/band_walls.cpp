@@ -229,14 +229,7 @@ Paths material_at_radius(const BandGrid& g, int r, double tol) {
   CellGrid eroded{g.nx(), g.ny(), g.origin(), cell, g.erode(filled, r)};
   // The traced boundary is oriented (raster_region.h); a positive union makes it valid
   // in O(n log n) (clean_contours' nesting test is quadratic in the loop count).
-  Paths outline;
-  for (const Loop2d& loop : trace_cells(std::move(eroded))) {
-    Path path;
-    path.reserve(loop.size());
-    for (const Eigen::Vector2d& q : loop) path.push_back(to_point(q.x(), q.y()));
-    outline.push_back(std::move(path));
-  }
-  return drop_slivers(region_union(outline, {}), 0.5 * tol);
+  return drop_slivers(region_union(to_paths(trace_cells(std::move(eroded))), {}), 0.5 * tol);
 }
 
 }  // namespace

@@ -85,13 +85,7 @@ Paths empty_columns(const ZSortedCloud& cloud, double cell_mm, double reach_mm) 
       any = true;
     }
   if (!any) return {};
-  Paths outline;
-  for (const Loop2d& loop : trace_cells(std::move(holes))) {
-    Path path;
-    path.reserve(loop.size());
-    for (const Eigen::Vector2d& q : loop) path.push_back(to_point(q.x(), q.y()));
-    outline.push_back(std::move(path));
-  }
+  const Paths outline = to_paths(trace_cells(std::move(holes)));
   // Grown back toward the points, to about a cell short of them (the empty cells' centres
   // lie beyond reach + ½ diagonal of every seed cell's centre, a point up to ½ diagonal
   // from its cell's: reach − 1.5 cells leaves about a cell between).
