@@ -678,8 +678,10 @@ std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>&
       // still fails at its bottom cap (where it meets the top of the layer below), the
       // layer below is sized thinner, ×0.7 each time, up to kThinner times; if none of
       // those lets this one hold, the first re-size stands (sized again: the search is
-      // deterministic).
+      // deterministic) — unless it left the layer below failing too where that layer
+      // held as first sized: then the first sizing of both stands.
       constexpr int kThinner = 2;
+      const Built first = b;
       pop_layer();  // this one
       Built prev = std::move(layers.back());
       layers.pop_back();
@@ -716,6 +718,16 @@ std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>&
           undo();
           top = !resize(std::numeric_limits<double>::infinity());
         }
+      }
+      if (!top && prev.choice.within_tol && !again.choice.within_tol && !b.choice.within_tol) {
+        undo();
+        push_layer(prev.choice.z_top, prev.choice.contours);
+        push_layer(first.choice.z_top, first.choice.contours);
+        again = std::move(prev);
+        b = first;
+        z_ = b.choice.z_top;
+        pending_ = b.pending_out;
+        last_thickness_ = b.choice.z_top - b.choice.z_bottom;
       }
       layers.push_back(std::move(again));
       if (top) break;
