@@ -6,6 +6,7 @@
 
 #include "slicer/geometry/clean_contours.h"
 #include "slicer/geometry/distance_transform.h"
+#include "slicer/geometry/grid_components.h"
 #include "slicer/geometry/raster_region.h"
 #include "slicer/geometry/region_ops.h"
 #include "slicer/slicing/sort_loops.h"
@@ -86,33 +87,7 @@ class BandGrid {
   // cells, 8-connected for band cells, so that the two partitions nest properly).
   // Returns the label per cell (kNone for the other state) and the count.
   int label(const std::vector<std::uint8_t>& on, std::uint8_t state, std::vector<int>& lab) const {
-    lab.assign(size(), kNone);
-    int count = 0;
-    std::vector<std::size_t> stack;
-    const bool eight = state != 0;
-    for (std::size_t s = 0; s < size(); ++s) {
-      if (on[s] != state || lab[s] != kNone) continue;
-      lab[s] = count;
-      stack.push_back(s);
-      while (!stack.empty()) {
-        const std::size_t i = stack.back();
-        stack.pop_back();
-        const int x = static_cast<int>(i % nx_), y = static_cast<int>(i / nx_);
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            if ((dx == 0 && dy == 0) || (!eight && dx != 0 && dy != 0)) continue;
-            const int xx = x + dx, yy = y + dy;
-            if (xx < 0 || yy < 0 || xx >= nx_ || yy >= ny_) continue;
-            const std::size_t j = at(xx, yy);
-            if (on[j] == state && lab[j] == kNone) {
-              lab[j] = count;
-              stack.push_back(j);
-            }
-          }
-      }
-      ++count;
-    }
-    return count;
+    return label_grid_components(on, nx_, ny_, state, state != 0, lab);
   }
 
  private:

@@ -6,48 +6,11 @@
 #include <vector>
 
 #include "slicer/geometry/distance_transform.h"
+#include "slicer/geometry/grid_components.h"
 #include "slicer/geometry/raster_region.h"
 #include "slicer/geometry/region_ops.h"
 
 namespace cloudrp {
-
-namespace {
-
-// Labels the 4-connected components of the cells with mask != 0; returns, per component,
-// whether it touches the grid's border.
-std::vector<char> label_components(const std::vector<std::uint8_t>& mask, int nx, int ny, std::vector<int>& label) {
-  label.assign(mask.size(), -1);
-  std::vector<char> border;
-  std::vector<std::size_t> stack;
-  for (std::size_t start = 0; start < mask.size(); ++start) {
-    if (!mask[start] || label[start] >= 0) continue;
-    const int id = static_cast<int>(border.size());
-    border.push_back(0);
-    label[start] = id;
-    stack.assign(1, start);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      const int x = static_cast<int>(i % static_cast<std::size_t>(nx)), y = static_cast<int>(i / static_cast<std::size_t>(nx));
-      if (x == 0 || y == 0 || x == nx - 1 || y == ny - 1) border[id] = 1;
-      auto visit = [&](int xx, int yy) {
-        if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) return;
-        const std::size_t j = static_cast<std::size_t>(yy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(xx);
-        if (mask[j] && label[j] < 0) {
-          label[j] = id;
-          stack.push_back(j);
-        }
-      };
-      visit(x - 1, y);
-      visit(x + 1, y);
-      visit(x, y - 1);
-      visit(x, y + 1);
-    }
-  }
-  return border;
-}
-
-}  // namespace
 
 Paths empty_columns(const ZSortedCloud& cloud, double cell_mm, double reach_mm) {
   if (cloud.size() == 0 || !(cell_mm > 0) || !(reach_mm > 0)) return {};
@@ -76,7 +39,18 @@ Paths empty_columns(const ZSortedCloud& cloud, double cell_mm, double reach_mm) 
   std::vector<std::uint8_t> empty(seeds.size(), 0);
   for (std::size_t i = 0; i < seeds.size(); ++i) empty[i] = d2[i] > r_cells * r_cells ? 1 : 0;
   std::vector<int> label;
-  const std::vector<char> border = label_components(empty, nx, ny, label);
+  const int n = label_grid_components(empty, nx, ny, 1, false, label);
+  std::vector<char> border(static_cast<std::size_t>(n), 0);  // the component reaches the grid's edge
+  for (int x = 0; x < nx; ++x)
+    for (const int y : {0, ny - 1}) {
+      const int l = label[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)];
+      if (l >= 0) border[static_cast<std::size_t>(l)] = 1;
+    }
+  for (int y = 0; y < ny; ++y)
+    for (const int x : {0, nx - 1}) {
+      const int l = label[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)];
+      if (l >= 0) border[static_cast<std::size_t>(l)] = 1;
+    }
   CellGrid holes{nx, ny, origin, cell, std::vector<std::uint8_t>(seeds.size(), 0)};
   bool any = false;
   for (std::size_t i = 0; i < seeds.size(); ++i)
