@@ -20,18 +20,25 @@ ScanSurface::~ScanSurface() = default;
 
 ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   Plane pl;
-  const std::size_t k = std::min(p_.k, size());
-  std::vector<std::size_t> idx(k);
-  std::vector<double> d2(k);
+  // One query serves both: the plane's k nearest come first in the boundary test's
+  // larger neighbourhood (knn returns them nearest first).
+  const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
+  const std::size_t k = std::min(p_.k, kb);
+  std::vector<std::size_t> idx(kb);
+  std::vector<double> d2(kb);
   const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
-  const std::size_t n = tree_.knn(q.data(), k, idx.data(), d2.data());
+  const std::size_t nb = tree_.knn(q.data(), kb, idx.data(), d2.data());
+  const std::size_t n = std::min(k, nb);
   if (n < 3) return pl;
+  auto at = [&](std::size_t j) -> Eigen::Vector3d {
+    return points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+  };
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t j = 0; j < n; ++j) c += points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+  for (std::size_t j = 0; j < n; ++j) c += at(j);
   c /= static_cast<double>(n);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (std::size_t j = 0; j < n; ++j) {
-    const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - c;
+    const Eigen::Vector3d d = at(j) - c;
     cov += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
@@ -41,17 +48,22 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   pl.normal = es.eigenvectors().col(0).normalized();
   pl.radius2 = d2[n - 1];
   pl.planar = sum > 0 && ev(0) / sum <= p_.max_variation;
-  // Boundary: the largest angular gap between the neighbours around p in the plane of
-  // the two larger principal directions.
+  // Boundary: the largest angular gap between the boundary_k neighbours around p in the
+  // plane of the two larger principal directions. (With randomly placed points a gap
+  // of 90° among 15 neighbours is common inside a surface, about one point in four;
+  // among 31 neighbours a gap of 120° is rare, about one in a thousand.)
   const Eigen::Vector3d u = es.eigenvectors().col(2), v = es.eigenvectors().col(1);
   std::vector<double> angles;
-  angles.reserve(n);
-  for (std::size_t j = 0; j < n; ++j) {
+  angles.reserve(nb);
+  Eigen::Vector3d cb = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < nb; ++j) {
+    cb += at(j);
     if (idx[j] == i) continue;
-    const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - q;
+    const Eigen::Vector3d d = at(j) - q;
     if (d.squaredNorm() == 0) continue;
     angles.push_back(std::atan2(d.dot(v), d.dot(u)));
   }
+  cb /= static_cast<double>(nb);
   if (angles.size() >= 2) {
     std::sort(angles.begin(), angles.end());
     double gap = angles.front() + 2.0 * M_PI - angles.back();
@@ -65,14 +77,30 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
     pl.gap = std::cos(mid) * u + std::sin(mid) * v;
   }
   // Noise as large as the spacing (a row of points on the edge of a scan, jittered
-  // across it) closes the angular gap of a point on the edge; the shift of its
-  // neighbourhood's centroid away from it, in the tangent plane, still shows (about 0.42
-  // of the radius for a half-disc, near zero inside).
-  const Eigen::Vector3d shift = c - q;
+  // across it) closes the angular gap of a point on the edge; its neighbourhood still
+  // lies to one side of it. The in-plane shift s of the neighbours' centroid from the
+  // point, measured against their own spread (the Mahalanobis length sqrt(sᵀ C⁻¹ s), C
+  // their in-plane covariance), is about 1.6 for a point on a straight edge of a
+  // uniformly sampled patch (a half-disc) and about 0.18 · √2 inside, among 31 random
+  // neighbours; measured against the spread, not the radius, it also holds where the
+  // sampling is anisotropic (rows far apart, points close along them: a neighbourhood
+  // that is a few rows, whose radius runs along them).
+  const Eigen::Vector3d shift = cb - q;
   const Eigen::Vector2d in_plane(shift.dot(u), shift.dot(v));
-  if (!pl.boundary && in_plane.norm() > p_.boundary_shift * std::sqrt(pl.radius2)) {
-    pl.boundary = true;
-    pl.gap = -(in_plane.x() * u + in_plane.y() * v).normalized();
+  Eigen::Matrix2d c2 = Eigen::Matrix2d::Zero();
+  for (std::size_t j = 0; j < nb; ++j) {
+    const Eigen::Vector3d d = at(j) - cb;
+    const Eigen::Vector2d e(d.dot(u), d.dot(v));
+    c2 += e * e.transpose();
+  }
+  c2 /= static_cast<double>(nb);
+  const double det = c2.determinant();
+  if (!pl.boundary && det > 0 && in_plane.squaredNorm() > 0) {
+    const double m2 = in_plane.dot(c2.inverse() * in_plane);
+    if (m2 > p_.boundary_shift * p_.boundary_shift) {
+      pl.boundary = true;
+      pl.gap = -(in_plane.x() * u + in_plane.y() * v).normalized();
+    }
   }
   return pl;
 }
@@ -116,18 +144,34 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   const double d2 = dd[0];
   s.distance = std::sqrt(d2);
   const Plane& pl = plane(i);
-  // Past a boundary point, on the open side (not clearly behind it, toward its
-  // neighbours): beyond its neighbourhood, or beside its edge farther than noise.
-  // A query beyond the nearest point's neighbourhood asks the same of its other nearest
-  // points: with noise as large as the spacing, the point nearest to a query past an
-  // open edge is often one a row inside the edge, not on it.
-  const std::size_t asked = d2 > pl.radius2 ? m : 1;
-  for (std::size_t j = 0; j < asked; ++j) {
-    const Plane& pj = j == 0 ? pl : plane(idx[j]);
-    if (!pj.boundary) continue;
-    const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
-    const double len = v.norm();
-    if (len > 0 && v.dot(pj.gap) >= -0.5 * len && (dd[j] > pj.radius2 || v.dot(pj.gap) >= 0.5 * len)) {
+  // Past a boundary point, on the open side (not behind it, toward its neighbours):
+  // beside its edge farther than noise, or beyond its neighbourhood. A query beyond the
+  // nearest point's neighbourhood asks the same of its other nearest points (with noise
+  // as large as the spacing, the point nearest to a query past an open edge is often one
+  // a row inside the edge, not on it) and needs two of them to agree, unless it is the
+  // nearest itself: one boundary point among eight may be a chance gap in a randomly
+  // sampled surface (about one point in a thousand is), a real edge is a row.
+  if (d2 <= pl.radius2) {
+    if (pl.boundary) {
+      const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(i)).transpose();
+      if (v.dot(pl.gap) >= 0.5 * v.norm() && v.squaredNorm() > 0) {
+        s.unscanned = true;
+        return s;
+      }
+    }
+  } else {
+    int open = 0;
+    bool nearest_open = false;
+    for (std::size_t j = 0; j < m && open < 2; ++j) {
+      const Plane& pj = j == 0 ? pl : plane(idx[j]);
+      if (!pj.boundary || dd[j] <= pj.radius2) continue;
+      const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+      if (v.dot(pj.gap) >= -0.25 * v.norm()) {
+        ++open;
+        nearest_open = nearest_open || j == 0;
+      }
+    }
+    if (open >= 2 || nearest_open) {
       s.unscanned = true;
       return s;
     }

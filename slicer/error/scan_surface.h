@@ -20,16 +20,20 @@
 //
 // Openings of the scan: a scan is often open (the face an object stood on, an occluded
 // patch, the thesis trihedron's open ring). A cloud point is on the scan's boundary
-// when its neighbours, seen in its tangent plane, leave an angular gap wider than
-// boundary_gap (the usual angle criterion), or when their centroid lies more than
-// boundary_shift of the neighbourhood's radius away from it in that plane (the
-// centroid criterion, for noise as large as the spacing, which closes the gap).
+// when its boundary_k nearest neighbours, seen in its tangent plane, leave an angular
+// gap wider than boundary_gap (the usual angle criterion), or when their centroid lies
+// more than boundary_shift standard deviations of their spread away from it in that plane (the
+// centroid criterion, for noise as large as the spacing, which closes the gap). The
+// neighbourhood is larger than the plane's (32 against 16) and the gap 120°, not 90°:
+// on a randomly sampled surface 15 neighbours leave a 90° gap around one point in four,
+// and a closed scan would have been all "openings"; 31 neighbours leave a 120° gap
+// around about one in a thousand (ScanSurface.ARandomlySampledClosedSurfaceHasNoBoundary).
 // A query whose nearest point is a boundary point and that lies on the open side of it
 // (not behind it, toward its neighbours), beyond its neighbourhood or clearly past its
-// edge, faces no scan data at all; so does
-// a query beyond its nearest point's neighbourhood for which the same holds of any of
-// its 8 nearest points (noise as large as the spacing puts the point nearest to a query
-// past an open edge a row inside it):
+// edge, faces no scan data at all; so does a query beyond its nearest point's
+// neighbourhood for which the same holds of two of its 8 nearest points (noise as large
+// as the spacing puts the point nearest to a query past an open edge a row inside it;
+// one chance boundary point among eight is not an edge):
 // sample() says so (`unscanned`), and the part → scan measure counts such surface apart
 // instead of calling it an error — the part must close an opening the scan left, and
 // nothing measured says where. A surface facing an interior point (a filled hole, a
@@ -54,8 +58,9 @@ namespace cloudrp {
 struct ScanSurfaceParams {
   std::size_t k = 16;           // neighbours of a local plane
   double max_variation = 0.02;  // planarity limit λ0 / (λ0+λ1+λ2)
-  double boundary_gap = 1.5707963267948966;  // angular gap (rad) that marks a boundary point
-  double boundary_shift = 0.35;  // or: centroid of the neighbours this far off, in radii
+  std::size_t boundary_k = 32;  // neighbours of the boundary test (more than k: see fit())
+  double boundary_gap = 2.0943951023931957;  // angular gap (rad, 120°) that marks a boundary point
+  double boundary_shift = 1.0;  // or: centroid of the neighbours this far off, in their in-plane standard deviations
 };
 
 struct ScanSample {
@@ -85,6 +90,13 @@ class ScanSurface {
   ScanSample sample(const Eigen::Vector3d& q) const;
   // The cloud point nearest to q (the cloud must not be empty).
   Eigen::Vector3d nearest(const Eigen::Vector3d& q) const;
+  // Whether cloud point i lies on the scan's boundary (see above), and the unit
+  // direction toward the opening in its tangent plane (zero when it does not).
+  bool on_boundary(std::size_t i) const { return plane(i).boundary; }
+  Eigen::Vector3d opening_direction(std::size_t i) const {
+    const Plane& p = plane(i);
+    return p.boundary ? p.gap : Eigen::Vector3d::Zero();
+  }
 
  private:
   struct Plane {

@@ -1,6 +1,7 @@
 // ScanSurface (slicer/error/scan_surface.h): the local-plane model against exact
 // distances — a noisy plane, a sphere, a box edge (point distance, never an
-// underestimate), and the boundary of an open patch.
+// underestimate), the boundary of an open patch, and a randomly sampled closed surface,
+// which has none.
 #include "slicer/error/scan_surface.h"
 
 #include <gtest/gtest.h>
@@ -86,6 +87,75 @@ TEST(ScanSurface, BeyondTheBoundaryOfAnOpenPatchIsUnscanned) {
   EXPECT_FALSE(s.sample({0.0, 0.0, 0.5}).unscanned);    // above the middle: measured
   EXPECT_NEAR(s.distance({0.0, 0.0, 0.5}), 0.5, 1e-9);
   EXPECT_FALSE(s.sample({0.9, 0.0, 0.01}).unscanned);   // near the edge, over the patch
+}
+
+// Points uniform by area on the sphere of radius R about the origin, z >= z_cut.
+CloudPoints random_sphere(double R, double z_cut, std::size_t n, Rng& rng) {
+  std::vector<Eigen::Vector3d> v;
+  while (v.size() < n) {
+    const double z = rng.range(-1.0, 1.0), a = 2 * kPi * rng.uniform();
+    const double s = std::sqrt(1 - z * z);
+    if (R * z >= z_cut) v.emplace_back(R * s * std::cos(a), R * s * std::sin(a), R * z);
+  }
+  CloudPoints c(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  return c;
+}
+
+TEST(ScanSurface, ARandomlySampledClosedSurfaceHasNoBoundary) {
+  // Random sampling leaves wide angular gaps among a point's nearest few: with 15
+  // neighbours, a gap over 90° in one point of four. A closed surface has no boundary,
+  // so a query from inside it (a cap over a leg's interior, a filled hole) is measured.
+  Rng rng(11);
+  const CloudPoints pts = random_sphere(5.0, -10.0, 40000, rng);
+  const ScanSurface s(pts);
+  std::size_t flagged = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) flagged += s.on_boundary(i) ? 1 : 0;
+  EXPECT_LT(static_cast<double>(flagged), 0.003 * static_cast<double>(s.size())) << flagged;
+  std::size_t unscanned = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Vector3d d(rng.sym(1), rng.sym(1), rng.sym(1));
+    const double r = 4.8 * rng.uniform();  // anywhere inside
+    if (d.norm() < 0.1) continue;
+    const ScanSample m = s.sample(r * d.normalized());
+    unscanned += m.unscanned ? 1 : 0;
+    EXPECT_NEAR(m.distance, 5.0 - r, 0.06 + 0.02 * (5.0 - r));
+  }
+  EXPECT_EQ(unscanned, 0u);
+}
+
+TEST(ScanSurface, ARandomlySampledOpenRimIsFoundAndTheCapAcrossItIsUnscanned) {
+  // The upper half of a sphere, sampled at random: open along its equator. The disc that
+  // closes it faces no scan data; a point inside the dome, off that disc, faces the dome.
+  Rng rng(13);
+  const CloudPoints pts = random_sphere(5.0, 0.0, 20000, rng);
+  const ScanSurface s(pts);
+  std::size_t rim = 0, rim_flagged = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (pts(static_cast<Eigen::Index>(i), 2) < 0.05) {
+      ++rim;
+      rim_flagged += s.on_boundary(i) ? 1 : 0;
+    }
+  ASSERT_GT(rim, 20u);
+  EXPECT_GT(rim_flagged, rim / 3) << rim_flagged << " of " << rim;
+  // (Near its centre every point of the dome is about as near as the rim; within a rim
+  // point's neighbourhood, about 0.2 mm here, the disc is measured
+  // against the rim's own plane: it is that close to the data.)
+  std::size_t cap_unscanned = 0, cap_samples = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double r = 2.0 + 2.3 * rng.uniform(), a = 2 * kPi * rng.uniform();
+    ++cap_samples;
+    const Eigen::Vector3d q(r * std::cos(a), r * std::sin(a), 0.0);
+    const bool u = s.sample(q).unscanned;
+    cap_unscanned += u ? 1 : 0;
+    EXPECT_TRUE(u) << q.transpose() << " nearest " << s.nearest(q).transpose();
+  }
+  EXPECT_EQ(cap_unscanned, cap_samples);
+  for (int i = 0; i < 100; ++i) {
+    Eigen::Vector3d d(rng.sym(1), rng.sym(1), rng.range(0.3, 1.0));
+    const double r = 3.0 * rng.uniform();
+    EXPECT_FALSE(s.sample(r * d.normalized() + Eigen::Vector3d(0, 0, 1.0)).unscanned);
+  }
 }
 
 }  // namespace
