@@ -5,6 +5,7 @@
 #include "slicer/slicing/band_walls.h"
 #include "slicer/slicing/empty_columns.h"
 #include "slicer/slicing/wall_centring.h"
+#include "slicer/slicing/wall_coverage.h"
 
 #include <fmt/format.h>
 #include <tbb/parallel_invoke.h>
@@ -291,7 +292,15 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   struct Attempt {
     double window, radius;
   };
+  // Walls that account for too few of their points (a speck closed out of a broken ring,
+  // the rest lost: wall_coverage.h) are traced again the same way; the attempt that
+  // accounts for most of its points stands.
   const double w0 = p_.contour_window;
+  const double cover_reach = 2.0 * std::max(p_.tol, p_.contour.sort_radius);
+  double best_cover = -1.0;
+  HalfSlabs best_slab;
+  Paths best_walls;
+  bool best_fallback = false;
   for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4}}) {
     const double widen = std::max(0.0, 0.5 * (a.window * w0 - c.t));
     hp.reach_below = std::min(widen, z_ - z_platform_);
@@ -303,8 +312,24 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     LayerContours lc = build_layer_contours(slab, cp);
     // Slivers are no walls: a ring of sparse points broken into specks is no loop.
     walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
-    c.wall_fallback = lc.fallback;
-    if (!walls.empty() || slab.fit.empty()) break;
+    if (slab.fit.empty()) {
+      c.wall_fallback = lc.fallback;
+      best_cover = -1.0;
+      break;
+    }
+    const double cover = walls.empty() ? 0.0 : wall_coverage(walls, slab.fit, cover_reach);
+    if (cover > best_cover) {
+      best_cover = cover;
+      best_slab = slab;
+      best_walls = walls;
+      best_fallback = lc.fallback;
+    }
+    if (cover >= p_.min_wall_coverage) break;
+  }
+  if (best_cover >= 0.0) {
+    slab = std::move(best_slab);
+    walls = std::move(best_walls);
+    c.wall_fallback = best_fallback;
   }
   c.points = slab.points;
   // The layer's region from its walls: the caps' demands, touching pieces parted,

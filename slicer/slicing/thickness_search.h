@@ -78,6 +78,7 @@ struct ThicknessSearchParams {
   // the cap on its bottom plane against the layer below, and its top cap if it is the
   // top layer) must lie within ε of this scanned surface too (part_surface_error.h).
   const ScanSurface* scan = nullptr;
+  double min_wall_coverage = 0.9;   // walls accounting for fewer of their points are traced again (wall_coverage.h)
   double sliver_width = 0.0;        // loops of mean width 2·area/perimeter under this go, mm
   bool band_walls = false;          // a failing candidate's walls read again by area (band_walls.h)
   double through_hole_reach = 0.0;  // > 0: regions cut back from the cloud's through-holes,
