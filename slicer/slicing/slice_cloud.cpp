@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -74,13 +75,26 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tbb::parallel_invoke([&] { sorted_storage.emplace(res.build_points); },
                        [&] { normals = surface_normals(res.build_points, params.tol, &variation); });
   const ZSortedCloud& sorted = *sorted_storage;
-  std::vector<std::uint8_t> flat(sorted.size());
+  // Which surfaces are caps' business. A surface at angle α from the horizontal lays a
+  // band of points t / tan α wide into a slab of thickness t. At the thinnest slab that
+  // band is under ε — a wall can follow it — exactly when tan α >= min_layer / ε; a
+  // flatter surface cannot be a wall at any thickness the search may choose, and is left
+  // to the caps. (Not below 26°, the earlier fixed rule: the thesis's clouds at their
+  // minimum layers; not above level_nz.) A fixed 26° took the cow's belly, at ε 0.7 and
+  // a 0.1 mm minimum, for caps: its rings of wall points broke where it meets the legs.
+  const double flat_nz = params.flat_nz > 0
+                             ? params.flat_nz
+                             : std::clamp(1.0 / std::hypot(1.0, params.min_layer / params.tol), 0.9, params.level_nz);
+  res.flat_nz = flat_nz;
+  std::vector<std::uint8_t> flat(sorted.size()), level(sorted.size());
   std::vector<Eigen::Vector3f> sorted_normals(sorted.size());
   std::vector<float> sorted_variation(sorted.size());
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     sorted_normals[i] = normals[sorted.original_index(i)];
     sorted_variation[i] = variation[sorted.original_index(i)];
-    flat[i] = std::fabs(static_cast<double>(sorted_normals[i].z())) >= params.flat_nz ? 1 : 0;
+    const double nz = std::fabs(static_cast<double>(sorted_normals[i].z()));
+    flat[i] = nz >= flat_nz ? 1 : 0;
+    level[i] = nz >= params.level_nz ? 1 : 0;
   }
   const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals, sorted_variation);
   res.times.sort_s = seconds_since(t0);
@@ -110,6 +124,7 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   const ScanSurface scan(res.build_points);
   tp.scan = &scan;
   tp.slope_shift = shift;
+  tp.level = level;
   tp.sliver_width = 0.5 * params.tol;
   tp.band_walls = true;
   // Through-holes: no point within 4 spacings of a column. With random sampling at

@@ -40,7 +40,9 @@ struct SliceParams {
   double sort_radius_factor = 1.0;      // tangent-walk radius, in units of ε
   double curve_factor = 0.5;            // WAS curve-step 2D tolerance, in units of ε
   double precision = 0.04;              // relative precision of the fine thickness search
-  double flat_nz = 0.9;                 // |n_z| above which a surface counts as horizontal (~26°)
+  double flat_nz = 0.0;                 // |n_z| above which a surface counts as horizontal; 0: from
+                                        // min_layer / ε (slice_cloud.cpp), 0.9 (26°) to level_nz
+  double level_nz = 0.996;              // ... and level (~5°): the walls' second tracing (thickness_search.h)
   bool measure = true;                  // measure the finished stack (measure_shape_error)
   OutlierParams outliers;               // stray points left out before slicing (enabled: --outliers auto)
 };
@@ -67,6 +69,7 @@ struct SliceResult {
   std::vector<std::size_t> unheld_layers;  // layers where no thickness held within ε
   std::vector<std::size_t> ansas_fallback_layers;  // --method ansas: layers with WAS's walls
   double spacing = 0.0;                    // estimated point spacing, mm
+  double flat_nz = 0.0;                    // the |n_z| above which surfaces were left to caps
 };
 
 // Throws std::invalid_argument for unusable parameters (tol <= 0, min > max, ...).

@@ -291,6 +291,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   // times as large.
   struct Attempt {
     double window, radius;
+    bool level = false;  // trace with the `level` mask (see ThicknessSearchParams)
   };
   // Walls that account for too few of their points (a speck closed out of a broken ring,
   // the rest lost: wall_coverage.h) are traced again the same way; the attempt that
@@ -301,10 +302,14 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   HalfSlabs best_slab;
   Paths best_walls;
   bool best_fallback = false;
-  for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4}}) {
+  const bool has_level = !p_.level.empty();
+  for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
+                          Attempt{1, 1, true}, Attempt{4, 1, true}}) {
+    if (a.level && !has_level) break;
     const double widen = std::max(0.0, 0.5 * (a.window * w0 - c.t));
     hp.reach_below = std::min(widen, z_ - z_platform_);
     hp.reach_above = c.top ? 0.0 : widen;
+    hp.flat = a.level ? p_.level : std::span<const std::uint8_t>(flat_);
     if (a.radius == 1)  // a larger radius walks the last window again
       slab = analyse_half_slabs(cloud_, z_, zt, c.top, hp);
     LayerContourParams cp = p_.contour;

@@ -84,6 +84,11 @@ struct ThicknessSearchParams {
   double through_hole_reach = 0.0;  // > 0: regions cut back from the cloud's through-holes,
                                     // empty_columns(cloud, cap_cell, this) (empty_columns.h), mm
   std::span<const Eigen::Vector2f> slope_shift;  // per sorted index (slope_shift.h); may be empty
+  // Per sorted index (may be empty): the surface is level within a few degrees. Where the
+  // walls traced with the `flat` mask lose their points (a ring whose sloped stretches
+  // the mask took for caps: a belly, a low dome), they are traced again with this one,
+  // which leaves only level faces to the caps.
+  std::span<const std::uint8_t> level;
 };
 
 struct LayerChoice {

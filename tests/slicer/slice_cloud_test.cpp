@@ -219,6 +219,83 @@ TEST(SliceCloud, FourSpheresByWasHoldBothWaysInAtMostFortyLayers) {
   EXPECT_LE(r.stack.size(), 40u);
 }
 
+// Which surfaces are caps' business follows ε and the minimum layer (slice_cloud.cpp):
+// a surface flatter than atan(min_layer / ε) lays a band wider than ε into the thinnest
+// slab, so no wall can follow it. Not below 26°, not above level_nz (5°).
+TEST(SliceCloud, TheFlatRuleFollowsTheMinimumLayerAndTheTolerance) {
+  const PointCloud sphere = synth("sphere", 0);
+  // The cow's figures: ε 0.7, minimum 0.1 -> surfaces within 8.1° of level.
+  EXPECT_NEAR(slice_cloud(sphere, params(0.7, 0.1)).flat_nz, 1.0 / std::hypot(1.0, 0.1 / 0.7), 1e-12);
+  // The thesis's sphere: atan(0.5) = 26.6°, clamped to 26° (0.9).
+  EXPECT_DOUBLE_EQ(slice_cloud(sphere, params(0.08, 0.04)).flat_nz, 0.9);
+  // A minimum far under ε: clamped to level.
+  SliceParams p = params(1.0, 0.02);
+  EXPECT_DOUBLE_EQ(slice_cloud(sphere, p).flat_nz, p.level_nz);
+}
+
+// A small cow: an oblate body (radii 12, 8, 4 mm, centre 9 mm up) on four legs (radius
+// 2.5 mm, from the platform, where each stands on a sampled disc, into the body), points
+// inside another piece left out, ±0.02 mm of noise. Where the legs join it the body's
+// underside slopes gently. At ε 0.3 and a 0.05 mm minimum a wall can follow a slope down
+// to atan(0.05 / 0.3) = 9.5°; the fixed 26° rule for caps' business (flat_nz 0.9) broke
+// the rings of wall points there: 10 layers between z 5.8 and 6.5 held no thickness,
+// losing legs (this test fails with it). The legs of a real scan are often open at the
+// bottom, a tube the scanner never saw inside: that case does not hold yet (issue 9).
+CloudPoints small_cow(std::size_t n, std::uint64_t seed) {
+  test::Rng rng(seed);
+  const Eigen::Vector3d c(0, 0, 9), rad(12, 8, 4);
+  const double legs[4][2] = {{-6, -3}, {-6, 3}, {6, -3}, {6, 3}};  // each ends inside the body
+  const double rl = 2.5, leg_top = 9.0;
+  auto in_body = [&](const Eigen::Vector3d& q) { return ((q - c).array() / rad.array()).matrix().squaredNorm() < 1.0; };
+  auto in_leg = [&](const Eigen::Vector3d& q) {
+    if (q.z() < 0 || q.z() > leg_top) return false;
+    for (const auto& l : legs)
+      if (std::hypot(q.x() - l[0], q.y() - l[1]) < rl) return true;
+    return false;
+  };
+  // Areas: the body's by Thomsen's formula (within about 1 %), each leg's side and foot.
+  constexpr double kP = 1.6075;
+  const double body_area =
+      4 * test::kPi *
+      std::pow((std::pow(12 * 8, kP) + std::pow(12 * 4, kP) + std::pow(8 * 4, kP)) / 3.0, 1.0 / kP);
+  const double side = 2 * test::kPi * rl * leg_top, foot = test::kPi * rl * rl;
+  std::vector<Eigen::Vector3d> v;
+  while (v.size() < n) {
+    Eigen::Vector3d q;
+    const double pick = rng.uniform() * (body_area + 4 * (side + foot));
+    if (pick < body_area) {
+      // Uniform by area on the ellipsoid: a direction, kept with the area element's weight.
+      Eigen::Vector3d u(rng.normal(), rng.normal(), rng.normal());
+      u.normalize();
+      if (rng.uniform() >= 4.0 * (u.array() / rad.array()).matrix().norm()) continue;
+      q = c + (rad.array() * u.array()).matrix();
+      if (in_leg(q)) continue;
+    } else {
+      const auto& l = legs[rng.index(4)];
+      const double a = 2 * test::kPi * rng.uniform();
+      if (rng.uniform() * (side + foot) < side) {
+        q = Eigen::Vector3d(l[0] + rl * std::cos(a), l[1] + rl * std::sin(a), leg_top * rng.uniform());
+        if (in_body(q)) continue;
+      } else {
+        const double r = rl * std::sqrt(rng.uniform());
+        q = Eigen::Vector3d(l[0] + r * std::cos(a), l[1] + r * std::sin(a), 0.0);
+      }
+    }
+    for (int k = 0; k < 3; ++k) q[k] += rng.sym(0.02);
+    v.push_back(q);
+  }
+  CloudPoints out(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  return out;
+}
+
+TEST(SliceCloud, ABodyOnLegsHoldsBothWaysWhereItsUndersideSlopesGently) {
+  PointCloud cloud;
+  cloud.points = small_cow(60000, 5);
+  const SliceResult r = slice_cloud(cloud, params(0.3, 0.05));
+  expect_sound(r, 0.3, true, 0);
+}
+
 TEST(SliceCloud, AnsasHoldsTheSameTolerance) {
   SliceParams p = params(0.08);
   p.method = ContourMethod::ansas;
