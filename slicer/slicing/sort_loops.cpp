@@ -229,56 +229,99 @@ std::vector<SortedLoop> sort_loops(const std::vector<Vec2d>& pts, const SortLoop
   std::vector<Path> paths;
   Orderer(nodes, weight, r).extract(std::move(all), 0, paths);
 
-  // 4. Join open paths across small gaps; close paths whose ends meet.
+  // 4. Join open paths across small gaps; close paths whose ends meet. Greedy: the two
+  // nearest free ends of different open pieces are joined first, then the next nearest,
+  // and so on. An end's position never changes, so the candidate pairs (ends closer than
+  // the gap) are found once and taken in order of distance — not found again after each
+  // join, which was cubic in the number of pieces on a sparse slab broken into many.
   struct Piece {
     std::vector<Vec2d> pts;
     std::size_t covered;
+    double length;  // along pts
     bool closed;
+    int front, back;  // end ids at pts.front() and pts.back()
   };
   std::vector<Piece> pieces;
   const double gap = p.gap_factor * r;
-  auto closes = [&](const std::vector<Vec2d>& q) {
+  auto closes = [&](const Piece& q) {
     // ends within the gap, and the closing chord short beside the loop itself
-    return q.size() >= 3 && path_length(q) > 4.0 * gap && (q.front() - q.back()).norm() <= gap;
+    return q.pts.size() >= 3 && q.length > 4.0 * gap && (q.pts.front() - q.pts.back()).norm() <= gap;
   };
   for (const Path& path : paths) {
     Piece pc;
     for (int g : path.nodes) pc.pts.push_back(nodes[static_cast<std::size_t>(g)]);
     pc.covered = path.covered;
-    pc.closed = closes(pc.pts);
+    pc.length = path_length(pc.pts);
+    pc.closed = closes(pc);
+    const int id = static_cast<int>(pieces.size());
+    pc.front = 2 * id;
+    pc.back = 2 * id + 1;
     pieces.push_back(std::move(pc));
   }
-  for (;;) {
-    double best = gap;
-    int bi = -1, bj = -1, bend_i = 0, bend_j = 0;
+  {
+    // End e belongs to piece e / 2; its position is fixed from here on.
+    std::vector<Vec2d> end_at;
+    std::vector<int> end_id;
     for (std::size_t i = 0; i < pieces.size(); ++i) {
       if (pieces[i].closed || pieces[i].pts.empty()) continue;
-      for (std::size_t j = i + 1; j < pieces.size(); ++j) {
-        if (pieces[j].closed || pieces[j].pts.empty()) continue;
-        for (int ei = 0; ei < 2; ++ei)
-          for (int ej = 0; ej < 2; ++ej) {
-            const Vec2d& a = ei ? pieces[i].pts.back() : pieces[i].pts.front();
-            const Vec2d& b = ej ? pieces[j].pts.back() : pieces[j].pts.front();
-            const double d = (a - b).norm();
-            if (d < best) {
-              best = d;
-              bi = static_cast<int>(i);
-              bj = static_cast<int>(j);
-              bend_i = ei;
-              bend_j = ej;
-            }
-          }
-      }
+      end_at.push_back(pieces[i].pts.front());
+      end_id.push_back(static_cast<int>(2 * i));
+      end_at.push_back(pieces[i].pts.back());
+      end_id.push_back(static_cast<int>(2 * i + 1));
     }
-    if (bi < 0) break;
-    Piece& A = pieces[static_cast<std::size_t>(bi)];
-    Piece& B = pieces[static_cast<std::size_t>(bj)];
-    if (!bend_i) std::reverse(A.pts.begin(), A.pts.end());  // A's joining end last
-    if (bend_j) std::reverse(B.pts.begin(), B.pts.end());   // B's joining end first
-    A.pts.insert(A.pts.end(), B.pts.begin(), B.pts.end());
-    A.covered += B.covered;
-    A.closed = closes(A.pts);
-    B.pts.clear();
+    struct Pair {
+      double d;
+      int a, b;  // end ids, a < b
+    };
+    std::vector<Pair> pairs;
+    if (!end_at.empty()) {
+      const PointGrid eg(end_at, gap);
+      for (std::size_t k = 0; k < end_at.size(); ++k)
+        eg.for_each_within(end_at[k], gap, [&](int m) {
+          const int a = end_id[k], b = end_id[static_cast<std::size_t>(m)];
+          if (a / 2 >= b / 2) return;  // each pair of different pieces once
+          const double d = (end_at[k] - end_at[static_cast<std::size_t>(m)]).norm();
+          if (d < gap) pairs.push_back({d, a, b});
+        });
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+      return x.d != y.d ? x.d < y.d : (x.a != y.a ? x.a < y.a : x.b < y.b);
+    });
+    std::vector<int> owner(pieces.size());  // union-find: the piece that holds a piece's points
+    std::iota(owner.begin(), owner.end(), 0);
+    auto find = [&](int x) {
+      while (owner[static_cast<std::size_t>(x)] != x) x = owner[static_cast<std::size_t>(x)] = owner[static_cast<std::size_t>(owner[static_cast<std::size_t>(x)])];
+      return x;
+    };
+    for (const Pair& pq : pairs) {
+      int ia = find(pq.a / 2), ib = find(pq.b / 2);
+      if (ia == ib) continue;
+      Pair pr = pq;
+      if (ia > ib) {  // the joined piece keeps the lower place, its points first
+        std::swap(ia, ib);
+        std::swap(pr.a, pr.b);
+      }
+      Piece& A = pieces[static_cast<std::size_t>(ia)];
+      Piece& B = pieces[static_cast<std::size_t>(ib)];
+      if (A.closed || B.closed) continue;
+      if ((A.front != pr.a && A.back != pr.a) || (B.front != pr.b && B.back != pr.b)) continue;  // joined already
+      if (A.front == pr.a) {  // A's joining end last
+        std::reverse(A.pts.begin(), A.pts.end());
+        std::swap(A.front, A.back);
+      }
+      if (B.back == pr.b) {  // B's joining end first
+        std::reverse(B.pts.begin(), B.pts.end());
+        std::swap(B.front, B.back);
+      }
+      A.length += pr.d + B.length;
+      A.pts.insert(A.pts.end(), B.pts.begin(), B.pts.end());
+      A.covered += B.covered;
+      A.back = B.back;
+      A.closed = closes(A);
+      B.pts.clear();
+      B.front = B.back = -1;
+      owner[static_cast<std::size_t>(ib)] = ia;
+    }
   }
   for (Piece& pc : pieces) {
     if (pc.pts.size() < 3 || pc.covered < p.min_loop_points) continue;
