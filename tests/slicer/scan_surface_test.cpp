@@ -158,5 +158,31 @@ TEST(ScanSurface, ARandomlySampledOpenRimIsFoundAndTheCapAcrossItIsUnscanned) {
   }
 }
 
+TEST(ScanSurface, PastTheNoisyEdgeOfARandomPatchIsUnscanned) {
+  // A square patch sampled at random, with noise across it as large as a tenth of the
+  // spacing: past its edges, in its plane, nothing was scanned; over it, a sample is
+  // measured.
+  Rng rng(17);
+  std::vector<Eigen::Vector3d> v;
+  for (int i = 0; i < 4000; ++i) v.emplace_back(rng.sym(1.0), rng.sym(1.0), rng.sym(0.003));
+  CloudPoints pts(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  const ScanSurface s(pts);
+  for (int i = 0; i < 200; ++i) {
+    const double t = rng.sym(0.8), out = 1.2 + 0.5 * rng.uniform(), z = rng.sym(0.05);
+    const int side = static_cast<int>(rng.index(4));
+    const Eigen::Vector3d q = side == 0 ? Eigen::Vector3d(out, t, z)
+                              : side == 1 ? Eigen::Vector3d(-out, t, z)
+                              : side == 2 ? Eigen::Vector3d(t, out, z)
+                                          : Eigen::Vector3d(t, -out, z);
+    EXPECT_TRUE(s.sample(q).unscanned) << q.transpose();
+  }
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d q(rng.sym(0.8), rng.sym(0.8), rng.range(0.05, 0.5));
+    EXPECT_FALSE(s.sample(q).unscanned) << q.transpose();
+    EXPECT_NEAR(s.distance(q), q.z(), 0.005);
+  }
+}
+
 }  // namespace
 }  // namespace cloudrp
