@@ -22,9 +22,9 @@
 // patch, the thesis trihedron's open ring). A cloud point is on the scan's boundary
 // when its boundary_k nearest neighbours, seen in its tangent plane, leave an angular
 // gap wider than boundary_gap (the usual angle criterion), or when their centroid lies
-// more than boundary_shift standard deviations of their spread away from it in that plane (the
-// centroid criterion, for noise as large as the spacing, which closes the gap). The
-// neighbourhood is larger than the plane's (32 against 16) and the gap 120°, not 90°:
+// more than boundary_shift standard deviations of their spread away from it in that
+// plane (the centroid criterion, for noise as large as the spacing, which closes the
+// gap). The neighbourhood is larger than the plane's (32 against 16) and the gap 120°, not 90°:
 // on a randomly sampled surface 15 neighbours leave a 90° gap around one point in four,
 // and a closed scan would have been all "openings"; 31 neighbours leave a 120° gap
 // around about one in a thousand (ScanSurface.ARandomlySampledClosedSurfaceHasNoBoundary).
@@ -60,7 +60,7 @@ struct ScanSurfaceParams {
   double max_variation = 0.02;  // planarity limit λ0 / (λ0+λ1+λ2)
   std::size_t boundary_k = 32;  // neighbours of the boundary test (more than k: see fit())
   double boundary_gap = 2.0943951023931957;  // angular gap (rad, 120°) that marks a boundary point
-  double boundary_shift = 1.0;  // or: centroid of the neighbours this far off, in their in-plane standard deviations
+  double boundary_shift = 1.0;  // or: their centroid this far off, in in-plane standard deviations
 };
 
 struct ScanSample {

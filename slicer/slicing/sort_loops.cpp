@@ -289,8 +289,12 @@ std::vector<SortedLoop> sort_loops(const std::vector<Vec2d>& pts, const SortLoop
     });
     std::vector<int> owner(pieces.size());  // union-find: the piece that holds a piece's points
     std::iota(owner.begin(), owner.end(), 0);
-    auto find = [&](int x) {
-      while (owner[static_cast<std::size_t>(x)] != x) x = owner[static_cast<std::size_t>(x)] = owner[static_cast<std::size_t>(owner[static_cast<std::size_t>(x)])];
+    auto find = [&](int x) {  // with path halving
+      auto up = [&](int y) -> int& { return owner[static_cast<std::size_t>(y)]; };
+      while (up(x) != x) {
+        up(x) = up(up(x));
+        x = up(x);
+      }
       return x;
     };
     for (const Pair& pq : pairs) {
@@ -304,7 +308,8 @@ std::vector<SortedLoop> sort_loops(const std::vector<Vec2d>& pts, const SortLoop
       Piece& A = pieces[static_cast<std::size_t>(ia)];
       Piece& B = pieces[static_cast<std::size_t>(ib)];
       if (A.closed || B.closed) continue;
-      if ((A.front != pr.a && A.back != pr.a) || (B.front != pr.b && B.back != pr.b)) continue;  // joined already
+      const bool a_free = A.front == pr.a || A.back == pr.a, b_free = B.front == pr.b || B.back == pr.b;
+      if (!a_free || !b_free) continue;  // an end joined already
       if (A.front == pr.a) {  // A's joining end last
         std::reverse(A.pts.begin(), A.pts.end());
         std::swap(A.front, A.back);
