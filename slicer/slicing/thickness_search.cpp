@@ -298,10 +298,13 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   // accounts for most of its points stands.
   const double w0 = p_.contour_window;
   const double cover_reach = 2.0 * std::max(p_.tol, p_.contour.sort_radius);
+  // The best attempt so far, kept only while none has held (the first usually does).
   double best_cover = -1.0;
   HalfSlabs best_slab;
   Paths best_walls;
   bool best_fallback = false;
+  double best_below = 0.0, best_above = 0.0;
+  bool held = false;
   const bool has_level = !p_.level.empty();
   for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
                           Attempt{1, 1, true}, Attempt{4, 1, true}}) {
@@ -317,24 +320,28 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     LayerContours lc = build_layer_contours(slab, cp);
     // Slivers are no walls: a ring of sparse points broken into specks is no loop.
     walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
-    if (slab.fit.empty()) {
+    const double cover =
+        slab.fit.empty() ? 1.0 : walls.empty() ? 0.0 : wall_coverage(walls, slab.fit, cover_reach);
+    if (cover >= p_.min_wall_coverage) {  // this attempt stands as it is
       c.wall_fallback = lc.fallback;
-      best_cover = -1.0;
+      held = true;
       break;
     }
-    const double cover = walls.empty() ? 0.0 : wall_coverage(walls, slab.fit, cover_reach);
     if (cover > best_cover) {
       best_cover = cover;
       best_slab = slab;
       best_walls = walls;
       best_fallback = lc.fallback;
+      best_below = hp.reach_below;
+      best_above = hp.reach_above;
     }
-    if (cover >= p_.min_wall_coverage) break;
   }
-  if (best_cover >= 0.0) {
+  if (!held) {
     slab = std::move(best_slab);
     walls = std::move(best_walls);
     c.wall_fallback = best_fallback;
+    hp.reach_below = best_below;  // the window the walls came from (the band reading's key)
+    hp.reach_above = best_above;
   }
   c.points = slab.points;
   // The layer's region from its walls: the caps' demands, touching pieces parted,
