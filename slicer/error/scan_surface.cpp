@@ -12,7 +12,8 @@ ScanSurface::ScanSurface(const CloudPoints& points, const ScanSurfaceParams& par
       p_(params),
       tree_(points),
       planes_(static_cast<std::size_t>(points.rows())),
-      state_(std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(points.rows()))) {
+      state_(std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(points.rows()))),
+      edge_(std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(points.rows()))) {
   if (p_.k < 3) p_.k = 3;
 }
 
@@ -121,6 +122,27 @@ const ScanSurface::Plane& ScanSurface::plane(std::size_t i) const {
   return planes_[i];
 }
 
+bool ScanSurface::on_edge(std::size_t i) const {
+  std::atomic<std::uint8_t>& e = edge_[i];
+  const std::uint8_t known = e.load(std::memory_order_acquire);
+  if (known != 0) return known == 2;
+  bool edge = false;
+  if (plane(i).boundary) {
+    // The same value whichever thread computes it, so a race only repeats the work.
+    const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
+    std::vector<std::size_t> idx(kb);
+    std::vector<double> d2(kb);
+    const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
+    const std::size_t nb = tree_.knn(q.data(), kb, idx.data(), d2.data());
+    std::size_t flagged = 0;
+    for (std::size_t j = 0; j < nb && flagged < p_.edge_neighbours; ++j)
+      if (idx[j] != i && plane(idx[j]).boundary) ++flagged;
+    edge = flagged >= p_.edge_neighbours;
+  }
+  e.store(edge ? 2 : 1, std::memory_order_release);
+  return edge;
+}
+
 Eigen::Vector3d ScanSurface::nearest(const Eigen::Vector3d& q) const {
   std::size_t i = 0;
   double d2 = 0;
@@ -150,31 +172,44 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   // as large as the spacing, the point nearest to a query past an open edge is often one
   // a row inside the edge, not on it) and needs two of them to agree, unless it is the
   // nearest itself: one boundary point among eight may be a chance gap in a randomly
-  // sampled surface (about one point in a thousand is), a real edge is a row.
+  // sampled surface (about one point in a thousand is), a real edge is a row. A point
+  // on an edge (on_edge: a row of boundary points, not a chance gap) decides alone, near
+  // or far: a cap that closes an opening leaves the edge of a steep face at an angle,
+  // and a sample on it just inside the edge's neighbourhood is no more measured than
+  // one just outside. Noise blurs an edge over its last few rows, a third of them
+  // flagged, so a far query whose 8 nearest hold none asks its boundary_k nearest.
+  auto past = [&](std::size_t j_point, const Plane& pj, double cone) {
+    if (!pj.boundary) return false;
+    const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(j_point)).transpose();
+    return v.squaredNorm() > 0 && v.dot(pj.gap) >= cone * v.norm();
+  };
+  constexpr double kStrict = 0.5, kLenient = -0.25;  // cos of the cone about the opening
+  bool open = false;
   if (d2 <= pl.radius2) {
-    if (pl.boundary) {
-      const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(i)).transpose();
-      if (v.dot(pl.gap) >= 0.5 * v.norm() && v.squaredNorm() > 0) {
-        s.unscanned = true;
-        return s;
-      }
+    open = past(i, pl, kStrict);
+    for (std::size_t j = 0; j < m && !open; ++j) {
+      const Plane& pj = j == 0 ? pl : plane(idx[j]);
+      open = past(idx[j], pj, kLenient) && on_edge(idx[j]);
     }
   } else {
-    int open = 0;
-    bool nearest_open = false;
-    for (std::size_t j = 0; j < m && open < 2; ++j) {
+    int flagged = 0;
+    for (std::size_t j = 0; j < m && !open; ++j) {
       const Plane& pj = j == 0 ? pl : plane(idx[j]);
-      if (!pj.boundary || dd[j] <= pj.radius2) continue;
-      const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
-      if (v.dot(pj.gap) >= -0.25 * v.norm()) {
-        ++open;
-        nearest_open = nearest_open || j == 0;
-      }
+      if (dd[j] <= pj.radius2 || !past(idx[j], pj, kLenient)) continue;
+      open = ++flagged >= 2 || j == 0 || on_edge(idx[j]);
     }
-    if (open >= 2 || nearest_open) {
-      s.unscanned = true;
-      return s;
+    if (!open) {
+      const std::size_t kb = std::min(p_.boundary_k, size());
+      std::vector<std::size_t> ib(kb);
+      std::vector<double> db(kb);
+      const std::size_t nb = tree_.knn(q.data(), kb, ib.data(), db.data());
+      for (std::size_t j = m; j < nb && !open; ++j)
+        open = past(ib[j], plane(ib[j]), kLenient) && on_edge(ib[j]);
     }
+  }
+  if (open) {
+    s.unscanned = true;
+    return s;
   }
   // The nearest planar neighbourhood that q projects into, among its nearest points'
   // (near an edge the nearest point's own is not planar, but a face's next to it is).

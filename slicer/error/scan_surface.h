@@ -33,7 +33,10 @@
 // edge, faces no scan data at all; so does a query beyond its nearest point's
 // neighbourhood for which the same holds of two of its 8 nearest points (noise as large
 // as the spacing puts the point nearest to a query past an open edge a row inside it;
-// one chance boundary point among eight is not an edge):
+// one chance boundary point among eight is not an edge), or of one of its boundary_k
+// nearest that is on an edge (on_edge: boundary points among its own neighbours too).
+// Noise blurs an edge over its last few rows, a third of them flagged, and a query's 8
+// nearest may hold none:
 // sample() says so (`unscanned`), and the part → scan measure counts such surface apart
 // instead of calling it an error — the part must close an opening the scan left, and
 // nothing measured says where. A surface facing an interior point (a filled hole, a
@@ -61,6 +64,7 @@ struct ScanSurfaceParams {
   std::size_t boundary_k = 32;  // neighbours of the boundary test (more than k: see fit())
   double boundary_gap = 2.0943951023931957;  // angular gap (rad, 120°) that marks a boundary point
   double boundary_shift = 1.0;  // or: their centroid this far off, in in-plane standard deviations
+  std::size_t edge_neighbours = 2;  // flagged among a boundary point's boundary_k that make it an edge
 };
 
 struct ScanSample {
@@ -93,6 +97,10 @@ class ScanSurface {
   // Whether cloud point i lies on the scan's boundary (see above), and the unit
   // direction toward the opening in its tangent plane (zero when it does not).
   bool on_boundary(std::size_t i) const { return plane(i).boundary; }
+  // Whether cloud point i is on the boundary and so are edge_neighbours of its
+  // boundary_k nearest: a row of boundary points, an edge of the scan, not one chance
+  // gap in a randomly sampled surface (those are isolated).
+  bool on_edge(std::size_t i) const;
   Eigen::Vector3d opening_direction(std::size_t i) const {
     const Plane& p = plane(i);
     return p.boundary ? p.gap : Eigen::Vector3d::Zero();
@@ -114,6 +122,7 @@ class ScanSurface {
   CloudKdTree tree_;
   mutable std::vector<Plane> planes_;
   mutable std::unique_ptr<std::atomic<std::uint8_t>[]> state_;  // 0 none, 1 fitting, 2 done
+  mutable std::unique_ptr<std::atomic<std::uint8_t>[]> edge_;   // 0 unknown, 1 no, 2 yes
 };
 
 }  // namespace cloudrp

@@ -112,6 +112,9 @@ TEST(ScanSurface, ARandomlySampledClosedSurfaceHasNoBoundary) {
   std::size_t flagged = 0;
   for (std::size_t i = 0; i < s.size(); ++i) flagged += s.on_boundary(i) ? 1 : 0;
   EXPECT_LT(static_cast<double>(flagged), 0.003 * static_cast<double>(s.size())) << flagged;
+  std::size_t edge = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) edge += s.on_edge(i) ? 1 : 0;
+  EXPECT_LT(static_cast<double>(edge), 0.0005 * static_cast<double>(s.size())) << edge;
   std::size_t unscanned = 0;
   for (int i = 0; i < 400; ++i) {
     Eigen::Vector3d d(rng.sym(1), rng.sym(1), rng.sym(1));
@@ -181,6 +184,38 @@ TEST(ScanSurface, PastTheNoisyEdgeOfARandomPatchIsUnscanned) {
     const Eigen::Vector3d q(rng.sym(0.8), rng.sym(0.8), rng.range(0.05, 0.5));
     EXPECT_FALSE(s.sample(q).unscanned) << q.transpose();
     EXPECT_NEAR(s.distance(q), q.z(), 0.005);
+  }
+}
+
+TEST(ScanSurface, BesideTheBlurredBottomEdgeOfASteepFaceIsUnscanned) {
+  // The thesis trihedron's faces: rows 0.01 mm apart up a steep face, points 0.03 mm
+  // apart along them, noise of ±0.01 mm on x, y and z, so the face's bottom edge (z 1)
+  // is blurred over its lowest few rows and only some of them are flagged. The cap that
+  // closes the open ring beside that edge, level with it, faces no scan data; the same
+  // distance in front of the face, above its edge, is measured.
+  Rng rng(19);
+  const Eigen::Vector3d up(0, -0.24, 0.97);  // up the face (unit, in y and z)
+  std::vector<Eigen::Vector3d> v;
+  for (int row = 0; row < 120; ++row)
+    for (int k = 0; k < 40; ++k) {
+      const Eigen::Vector3d on = Eigen::Vector3d(0.03 * k - 0.6, 0.866, 1.0) + 0.0103 * row * up.normalized();
+      v.push_back(on + Eigen::Vector3d(rng.sym(0.01), rng.sym(0.01), rng.sym(0.01)));
+    }
+  CloudPoints pts(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  const ScanSurface s(pts);
+  std::size_t measured = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d q(rng.sym(0.3), 0.866 + rng.range(0.05, 0.3), 1.0 + rng.sym(0.015));
+    const ScanSample m = s.sample(q);
+    if (!m.unscanned && m.distance > 0.05) ++measured;
+  }
+  EXPECT_EQ(measured, 0u);  // beyond 0.05 mm of the edge, none is measured
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d n = Eigen::Vector3d(0, 0.97, 0.24).normalized();
+    const Eigen::Vector3d q = Eigen::Vector3d(rng.sym(0.3), 0.866, 1.0) + rng.range(0.2, 1.0) * up.normalized() +
+                              rng.range(0.1, 0.3) * n;
+    EXPECT_FALSE(s.sample(q).unscanned) << q.transpose();
   }
 }
 
