@@ -127,17 +127,31 @@ bool ScanSurface::on_edge(std::size_t i) const {
   const std::uint8_t known = e.load(std::memory_order_acquire);
   if (known != 0) return known == 2;
   bool edge = false;
-  if (plane(i).boundary) {
+  const Plane& pl = plane(i);
+  if (pl.boundary) {
     // The same value whichever thread computes it, so a race only repeats the work.
-    const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
-    std::vector<std::size_t> idx(kb);
-    std::vector<double> d2(kb);
+    // An opening, not a fold: where a leg or a tail meets a body, the other face's
+    // points lie past the point toward the "gap", or rise off its tangent plane (the
+    // centroid test flags the fold); past an open edge there is nothing, in the plane or
+    // off it, beyond noise, but another scan edge (two openings meeting: the thesis
+    // trihedron's base corners on the patch's rim). Seen over four times the boundary
+    // neighbourhood, past a quarter of its radius.
+    const std::size_t kf = std::min(4 * std::max(p_.k, p_.boundary_k), size());
+    std::vector<std::size_t> idx(kf);
+    std::vector<double> d2(kf);
     const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
-    const std::size_t nb = tree_.knn(q.data(), kb, idx.data(), d2.data());
-    std::size_t flagged = 0;
-    for (std::size_t j = 0; j < nb && flagged < p_.edge_neighbours; ++j)
-      if (idx[j] != i && plane(idx[j]).boundary) ++flagged;
-    edge = flagged >= p_.edge_neighbours;
+    const std::size_t nb = tree_.knn(q.data(), kf, idx.data(), d2.data());
+    const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), nb);
+    const double reach = 0.25 * std::sqrt(d2[nb - 1]);
+    std::size_t flagged = 0, ahead = 0;
+    for (std::size_t j = 0; j < nb; ++j) {
+      if (idx[j] == i) continue;
+      const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - q;
+      const bool boundary = plane(idx[j]).boundary;
+      if (!boundary && (d.dot(pl.gap) > reach || std::fabs(d.dot(pl.normal)) > reach)) ++ahead;
+      if (j < kb && boundary) ++flagged;
+    }
+    edge = flagged >= p_.edge_neighbours && ahead < 3;
   }
   e.store(edge ? 2 : 1, std::memory_order_release);
   return edge;
@@ -172,39 +186,43 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   // as large as the spacing, the point nearest to a query past an open edge is often one
   // a row inside the edge, not on it) and needs two of them to agree, unless it is the
   // nearest itself: one boundary point among eight may be a chance gap in a randomly
-  // sampled surface (about one point in a thousand is), a real edge is a row. A point
+  // sampled surface (about one point in a thousand is), a real edge is a row; within
+  // the nearest's neighbourhood two others past whom q lies in their tangent planes
+  // (where two openings meet, a point on neither edge may be nearest). A point
   // on an edge (on_edge: a row of boundary points, not a chance gap) decides alone, near
   // or far: a cap that closes an opening leaves the edge of a steep face at an angle,
   // and a sample on it just inside the edge's neighbourhood is no more measured than
   // one just outside. Noise blurs an edge over its last few rows, a third of them
-  // flagged, so a far query whose 8 nearest hold none asks its boundary_k nearest.
+  // flagged, so a query far from the data, or near a flagged point, asks the same of
+  // its boundary_k nearest.
   auto past = [&](std::size_t j_point, const Plane& pj, double cone) {
     if (!pj.boundary) return false;
     const Eigen::Vector3d v = q - points_.row(static_cast<Eigen::Index>(j_point)).transpose();
     return v.squaredNorm() > 0 && v.dot(pj.gap) >= cone * v.norm();
   };
   constexpr double kStrict = 0.5, kLenient = -0.25;  // cos of the cone about the opening
-  bool open = false;
-  if (d2 <= pl.radius2) {
-    open = past(i, pl, kStrict);
-    for (std::size_t j = 0; j < m && !open; ++j) {
-      const Plane& pj = j == 0 ? pl : plane(idx[j]);
-      open = past(idx[j], pj, kLenient) && on_edge(idx[j]);
-    }
-  } else {
-    int flagged = 0;
-    for (std::size_t j = 0; j < m && !open; ++j) {
-      const Plane& pj = j == 0 ? pl : plane(idx[j]);
-      if (dd[j] <= pj.radius2 || !past(idx[j], pj, kLenient)) continue;
-      open = ++flagged >= 2 || j == 0 || on_edge(idx[j]);
-    }
-    if (!open) {
-      const std::size_t kb = std::min(p_.boundary_k, size());
-      std::vector<std::size_t> ib(kb);
-      std::vector<double> db(kb);
-      const std::size_t nb = tree_.knn(q.data(), kb, ib.data(), db.data());
-      for (std::size_t j = m; j < nb && !open; ++j)
-        open = past(ib[j], plane(ib[j]), kLenient) && on_edge(ib[j]);
+  // A neighbour "opens" toward q when q lies past it in its tangent plane, or on its
+  // open side beyond its neighbourhood.
+  auto opens = [&](std::size_t j_point, double d2j, const Plane& pj) {
+    return past(j_point, pj, kStrict) || (d2j > pj.radius2 && past(j_point, pj, kLenient));
+  };
+  bool open = opens(i, d2, pl) || (past(i, pl, kLenient) && on_edge(i));
+  bool any_flagged = pl.boundary;
+  int flagged = 0;
+  for (std::size_t j = 1; j < m && !open; ++j) {
+    const Plane& pj = plane(idx[j]);
+    any_flagged = any_flagged || pj.boundary;
+    open = (opens(idx[j], dd[j], pj) && ++flagged >= 2) || (past(idx[j], pj, kLenient) && on_edge(idx[j]));
+  }
+  if (!open && (any_flagged || d2 > pl.radius2)) {
+    // The wider look (boundary_k nearest): only near flagged points, or far from the data.
+    const std::size_t kb = std::min(p_.boundary_k, size());
+    std::vector<std::size_t> ib(kb);
+    std::vector<double> db(kb);
+    const std::size_t nb = tree_.knn(q.data(), kb, ib.data(), db.data());
+    for (std::size_t j = m; j < nb && !open; ++j) {
+      const Plane& pj = plane(ib[j]);
+      open = (past(ib[j], pj, kStrict) && ++flagged >= 2) || (past(ib[j], pj, kLenient) && on_edge(ib[j]));
     }
   }
   if (open) {

@@ -30,13 +30,15 @@
 // around about one in a thousand (ScanSurface.ARandomlySampledClosedSurfaceHasNoBoundary).
 // A query whose nearest point is a boundary point and that lies on the open side of it
 // (not behind it, toward its neighbours), beyond its neighbourhood or clearly past its
-// edge, faces no scan data at all; so does a query beyond its nearest point's
-// neighbourhood for which the same holds of two of its 8 nearest points (noise as large
-// as the spacing puts the point nearest to a query past an open edge a row inside it;
-// one chance boundary point among eight is not an edge), or of one of its boundary_k
-// nearest that is on an edge (on_edge: boundary points among its own neighbours too).
-// Noise blurs an edge over its last few rows, a third of them flagged, and a query's 8
-// nearest may hold none:
+// edge, faces no scan data at all; so does a query for which the same holds of two of
+// its 8 nearest points (noise as large as the spacing puts the point nearest to a query
+// past an open edge a row inside it; one chance boundary point among eight is not an
+// edge), or of one of them that is on an edge (on_edge: a row of boundary points with
+// nothing past it but other boundary points, not a chance gap and not a fold where a
+// leg meets a body), anywhere on its open side. Noise blurs an edge over its last few
+// rows, a third of them flagged, and a query's 8 nearest may hold none: a query far
+// from the data, or near a flagged point, asks the same of its boundary_k nearest (two
+// clearly past, or one on an edge). Then
 // sample() says so (`unscanned`), and the part → scan measure counts such surface apart
 // instead of calling it an error — the part must close an opening the scan left, and
 // nothing measured says where. A surface facing an interior point (a filled hole, a
@@ -97,9 +99,12 @@ class ScanSurface {
   // Whether cloud point i lies on the scan's boundary (see above), and the unit
   // direction toward the opening in its tangent plane (zero when it does not).
   bool on_boundary(std::size_t i) const { return plane(i).boundary; }
-  // Whether cloud point i is on the boundary and so are edge_neighbours of its
-  // boundary_k nearest: a row of boundary points, an edge of the scan, not one chance
-  // gap in a randomly sampled surface (those are isolated).
+  // Whether cloud point i is on the boundary, so are edge_neighbours of its boundary_k
+  // nearest, and no point but a boundary point lies past it (toward its opening by more
+  // than a quarter of the radius of its 4·boundary_k nearest, or that far off its
+  // tangent plane): a row of boundary points that ends the scan. Not a chance gap in a
+  // randomly sampled surface (those are isolated), not a fold (where a leg meets a body
+  // the other face is there, and the centroid test may flag the fold).
   bool on_edge(std::size_t i) const;
   Eigen::Vector3d opening_direction(std::size_t i) const {
     const Plane& p = plane(i);

@@ -622,6 +622,11 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
     // face horizontal within noise is split by a thin slab's mid-plane; a thicker slab
     // puts it clearly on one side). Probe thicker slabs, ×4 apart, up to the reach; the
     // first that holds is grown and bracketed from as usual.
+    if (!lo.ok && 4.0 * p_.min_layer >= reach && reach > p_.min_layer * (1.0 + p_.precision)) {
+      // The reach is under the first probe (a backtrack's cap): the reach itself.
+      Candidate r = eval1(reach);
+      if (r.ok) lo = std::move(r);
+    }
     if (!lo.ok) {
       for (double t = 4.0 * p_.min_layer; t < reach; t *= 16.0) {
         auto [a, b] = eval2(t, std::min(reach, 4.0 * t));
@@ -712,9 +717,9 @@ std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>&
         !layers.back().choice.strict) {
       // The layer below left points, or a top region, that no thickness of this one could
       // hold: re-size it without deferring anything, then this one again. If this one
-      // still fails at its bottom cap (where it meets the top of the layer below), the
-      // layer below is sized thinner, ×0.7 each time, up to kThinner times; if none of
-      // those lets this one hold, the first re-size stands (sized again: the search is
+      // still fails (most often at its bottom, where it meets the top of the layer
+      // below), the layer below is sized thinner, ×0.7 each time, up to kThinner times;
+      // if none of those lets both hold, the first re-size stands (sized again: the search is
       // deterministic) — unless it left the layer below failing too where that layer
       // held as first sized: then the first sizing of both stands.
       constexpr int kThinner = 2;
@@ -742,13 +747,13 @@ std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>&
         pop_layer();  // again
       };
       bool top = !resize(std::numeric_limits<double>::infinity());
-      if (!top && !b.choice.within_tol && !b.choice.part.bottom_cap.holds(p_.tol)) {
+      if (!top && !b.choice.within_tol) {
         bool held = false;
         double t_again = again.choice.z_top - again.choice.z_bottom;
         for (int i = 0; i < kThinner && t_again > p_.min_layer + 1e-9 && !held && !top; ++i) {
           undo();
           top = !resize(std::max(p_.min_layer, 0.7 * t_again));
-          held = !top && b.choice.within_tol;
+          held = !top && b.choice.within_tol && again.choice.within_tol;
           t_again = again.choice.z_top - again.choice.z_bottom;
         }
         if (!held && !top) {

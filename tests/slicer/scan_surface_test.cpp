@@ -219,5 +219,29 @@ TEST(ScanSurface, BesideTheBlurredBottomEdgeOfASteepFaceIsUnscanned) {
   }
 }
 
+TEST(ScanSurface, AFoldIsNotAnEdge) {
+  // A leg meeting a body: two randomly sampled faces at a right angle along a line (an
+  // L in section, a concave fold). The centroid test may flag points along the fold,
+  // but the other face is there: none is on an edge, and a sample in the fold's corner,
+  // off both faces, is measured, not "unscanned".
+  Rng rng(23);
+  std::vector<Eigen::Vector3d> v;
+  for (int i = 0; i < 6000; ++i) v.emplace_back(rng.sym(1.0), rng.range(0.0, 1.0), rng.sym(0.005));  // floor
+  for (int i = 0; i < 6000; ++i) v.emplace_back(rng.sym(1.0), rng.sym(0.005), rng.range(0.0, 1.0));  // wall
+  CloudPoints pts(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  const ScanSurface s(pts);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Eigen::Vector3d p = pts.row(static_cast<Eigen::Index>(i)).transpose();
+    if (std::fabs(p.x()) < 0.6 && p.y() < 0.1 && p.z() < 0.1) {
+      EXPECT_FALSE(s.on_edge(i)) << p.transpose();
+    }
+  }
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d q(rng.sym(0.6), rng.range(0.03, 0.1), rng.range(0.03, 0.1));
+    EXPECT_FALSE(s.sample(q).unscanned) << q.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace cloudrp
