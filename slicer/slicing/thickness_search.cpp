@@ -518,6 +518,47 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
       }
     }
   }
+  // ANSAS's loops over a gently sloping face (a wide band of points in a thin slab)
+  // break into many. When no thickness of a layer holds with ANSAS's loops, the layer is
+  // sized again (size_layer, was_rescue_) with the same slab's WAS loops read where
+  // ANSAS's fail, with the same moves, kept only if they hold. Reported per layer as
+  // WAS's walls (ansas_fallback_layers), as when ANSAS closes no loop.
+  if (!c.ok && was_rescue_ && !c.wall_fallback && slab.fit.size() >= 8) {
+    LayerContourParams cp = p_.contour;
+    cp.method = ContourMethod::was;
+    LayerContours lc = build_layer_contours(slab, cp);
+    Paths was_walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
+    if (!was_walls.empty()) {
+      Paths first_contours = std::move(c.contours);
+      std::unique_ptr<RegionIndex> first_region = std::move(region);
+      LayerSurfaceError first_part = c.part;
+      std::vector<std::size_t> first_pending = c.pending;
+      const int first_direction = direction;
+      const double first_miss = miss;
+      const std::size_t first_failed_at = failed_at;
+      CapDemands was_caps;
+      c.contours = region_from_walls(was_walls, &was_caps);
+      region = std::make_unique<RegionIndex>(c.contours);
+      c.ok = judge(c.contours, *region);
+      apply_moves();
+      if (trace_)
+        std::fprintf(stderr, "    was t=%.4f loops=%zu -> %s (ansas misses %.4f)\n", c.t, c.contours.size(),
+                     c.ok ? "holds" : "fails", first_miss);
+      if (c.ok) {
+        walls = std::move(was_walls);
+        caps = std::move(was_caps);
+        c.wall_fallback = true;
+      } else {
+        c.contours = std::move(first_contours);
+        region = std::move(first_region);
+        c.part = std::move(first_part);
+        c.pending = std::move(first_pending);
+        direction = first_direction;
+        miss = first_miss;
+        failed_at = first_failed_at;
+      }
+    }
+  }
   if (trace_) {
     const SurfacePatchError pe = c.part.all();
     std::string line = fmt::format(
@@ -540,6 +581,29 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
 }
 
 ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
+  const double z0 = z_, last0 = last_thickness_;
+  const std::vector<std::size_t> pending0 = pending_;
+  Built b = size_layer_once(strict);
+  if (b.choice.within_tol || !p_.scan || p_.contour.method != ContourMethod::ansas) return b;
+  // No thickness holds with ANSAS's loops: again, with WAS's as a second reading of a
+  // slab whose ANSAS loops fail. If that holds, it stands; if not, the first sizing.
+  pop_layer();
+  z_ = z0;
+  last_thickness_ = last0;
+  pending_ = pending0;
+  was_rescue_ = true;
+  Built r = size_layer_once(strict);
+  was_rescue_ = false;
+  if (r.choice.within_tol) return r;
+  pop_layer();
+  push_layer(b.choice.z_top, b.choice.contours);
+  z_ = b.choice.z_top;
+  last_thickness_ = b.choice.z_top - b.choice.z_bottom;
+  pending_ = b.pending_out;
+  return b;
+}
+
+ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict) {
   Built built;
   LayerChoice& out = built.choice;
   out.z_bottom = z_;

@@ -97,7 +97,7 @@ struct LayerChoice {
   std::size_t points = 0;           // cloud points in the slab
   double rough_thickness = 0;       // from the band-width conditions, mm
   std::size_t candidates = 0;       // fine-search evaluations
-  bool wall_fallback = false;       // --method ansas closed no loop here: WAS's walls used
+  bool wall_fallback = false;       // --method ansas closed no loop here, or its loops failed where WAS's held: WAS's walls used
   bool within_tol = true;           // did both halves hold (scan → part conservatively)?
   LayerSurfaceError part;           // part → scan of the layer as judged (walls, bottom cap)
   bool top = false;
@@ -120,7 +120,7 @@ class ThicknessSearch {
   struct Candidate {
     double t = 0, z_top = 0;
     bool top = false, ok = false;
-    bool wall_fallback = false;  // ANSAS closed no loop: WAS's walls
+    bool wall_fallback = false;  // ANSAS closed no loop, or failed where WAS held: WAS's walls
     Paths contours;
     std::size_t points = 0;
     std::vector<std::size_t> pending;  // sorted-cloud indices left for the next layer
@@ -141,6 +141,7 @@ class ThicknessSearch {
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   Built size_layer(bool strict);
+  Built size_layer_once(bool strict);
   Paths fill_enclosed_holes(const Paths& region, double z_top, bool top) const;
   void push_layer(double z_top, const Paths& contours);
   void pop_layer();
@@ -156,6 +157,7 @@ class ThicknessSearch {
   std::vector<std::size_t> pending_;    // given to the layer being sized
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
   double t_limit_ = std::numeric_limits<double>::infinity();  // a backtrack's cap on the next size_layer, mm
+  bool was_rescue_ = false;  // ANSAS: read a failing slab's WAS loops too (size_layer)
   LayeredSolid solid_;
   std::vector<Paths> regions_;
   Paths through_holes_;                 // empty_columns(): no material there in any layer
