@@ -460,6 +460,38 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     }
   };
   apply_moves();
+  // Another reading of the slab's walls, judged with the same moves: it stands (walls,
+  // caps, region) if it holds, else the first reading stands with its figures.
+  auto second_reading = [&](Paths other_walls, const char* name) {
+    Paths first_contours = std::move(c.contours);
+    std::unique_ptr<RegionIndex> first_region = std::move(region);
+    LayerSurfaceError first_part = c.part;
+    std::vector<std::size_t> first_pending = c.pending;
+    const int first_direction = direction;
+    const double first_miss = miss;
+    const std::size_t first_failed_at = failed_at;
+    CapDemands other_caps;
+    c.contours = region_from_walls(other_walls, &other_caps);
+    region = std::make_unique<RegionIndex>(c.contours);
+    c.ok = judge(c.contours, *region);
+    apply_moves();
+    if (trace_)
+      std::fprintf(stderr, "    %s t=%.4f loops=%zu -> %s (first reading misses %.4f)\n", name, c.t,
+                   c.contours.size(), c.ok ? "holds" : "fails", first_miss);
+    if (c.ok) {
+      walls = std::move(other_walls);
+      caps = std::move(other_caps);
+      return true;
+    }
+    c.contours = std::move(first_contours);
+    region = std::move(first_region);
+    c.part = std::move(first_part);
+    c.pending = std::move(first_pending);
+    direction = first_direction;
+    miss = first_miss;
+    failed_at = first_failed_at;
+    return false;
+  };
   // The second reading of the same wall points (band_walls.h): the region their band
   // encloses, for a scan whose loops the ordering broke or rounded (a crease). Tried
   // where the layer is down to the minimum thickness (where the search would otherwise
@@ -488,35 +520,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
       if (band_cache_.size() > 256) band_cache_.clear();  // the search moves on upwards
       band_cache_.emplace(window, band);
     }
-    if (!band.empty()) {
-      Paths first_contours = std::move(c.contours);
-      std::unique_ptr<RegionIndex> first_region = std::move(region);
-      LayerSurfaceError first_part = c.part;
-      std::vector<std::size_t> first_pending = c.pending;
-      const int first_direction = direction;
-      const double first_miss = miss;
-      const std::size_t first_failed_at = failed_at;
-      CapDemands band_caps;
-      c.contours = region_from_walls(band, &band_caps);
-      region = std::make_unique<RegionIndex>(c.contours);
-      c.ok = judge(c.contours, *region);
-      apply_moves();
-      if (trace_)
-        std::fprintf(stderr, "    band t=%.4f loops=%zu -> %s (first reading misses %.4f)\n", c.t, c.contours.size(),
-                     c.ok ? "holds" : "fails", first_miss);
-      if (c.ok) {
-        walls = std::move(band);
-        caps = std::move(band_caps);
-      } else {
-        c.contours = std::move(first_contours);
-        region = std::move(first_region);
-        c.part = std::move(first_part);
-        c.pending = std::move(first_pending);
-        direction = first_direction;
-        miss = first_miss;
-        failed_at = first_failed_at;
-      }
-    }
+    if (!band.empty()) second_reading(std::move(band), "band");
   }
   // ANSAS's loops over a gently sloping face (a wide band of points in a thin slab)
   // break into many. When no thickness of a layer holds with ANSAS's loops, even after
@@ -528,36 +532,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     cp.method = ContourMethod::was;
     LayerContours lc = build_layer_contours(slab, cp);
     Paths was_walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
-    if (!was_walls.empty()) {
-      Paths first_contours = std::move(c.contours);
-      std::unique_ptr<RegionIndex> first_region = std::move(region);
-      LayerSurfaceError first_part = c.part;
-      std::vector<std::size_t> first_pending = c.pending;
-      const int first_direction = direction;
-      const double first_miss = miss;
-      const std::size_t first_failed_at = failed_at;
-      CapDemands was_caps;
-      c.contours = region_from_walls(was_walls, &was_caps);
-      region = std::make_unique<RegionIndex>(c.contours);
-      c.ok = judge(c.contours, *region);
-      apply_moves();
-      if (trace_)
-        std::fprintf(stderr, "    was t=%.4f loops=%zu -> %s (ansas misses %.4f)\n", c.t, c.contours.size(),
-                     c.ok ? "holds" : "fails", first_miss);
-      if (c.ok) {
-        walls = std::move(was_walls);
-        caps = std::move(was_caps);
-        c.wall_fallback = true;
-      } else {
-        c.contours = std::move(first_contours);
-        region = std::move(first_region);
-        c.part = std::move(first_part);
-        c.pending = std::move(first_pending);
-        direction = first_direction;
-        miss = first_miss;
-        failed_at = first_failed_at;
-      }
-    }
+    if (!was_walls.empty() && second_reading(std::move(was_walls), "was")) c.wall_fallback = true;
   }
   if (trace_) {
     const SurfacePatchError pe = c.part.all();
