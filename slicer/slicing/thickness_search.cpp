@@ -523,8 +523,8 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
     if (!band.empty()) second_reading(std::move(band), "band");
   }
   // ANSAS's loops over a gently sloping face (a wide band of points in a thin slab)
-  // break into many. When no thickness of a layer holds with ANSAS's loops, even after
-  // the backtrack, the layer is sized again (run, was_rescue_) with the same slab's WAS loops read where
+  // break into many. When no thickness of a layer holds with ANSAS's loops, the layer is
+  // sized again (size_layer, was_rescue_) with the same slab's WAS loops read where
   // ANSAS's fail, with the same moves, kept only if they hold. Reported per layer as
   // WAS's walls (ansas_fallback_layers), as when ANSAS closes no loop.
   if (!c.ok && was_rescue_ && !c.wall_fallback && slab.fit.size() >= 8) {
@@ -556,6 +556,32 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
 }
 
 ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
+  const double z0 = z_, last0 = last_thickness_;
+  const std::vector<std::size_t> pending0 = pending_;
+  Built b = size_layer_once(strict);
+  if (b.choice.within_tol || !p_.scan || p_.contour.method != ContourMethod::ansas) return b;
+  // No thickness holds with ANSAS's loops: again, with WAS's as a second reading of a
+  // slab whose ANSAS loops fail. If that holds, it stands; if not, the first sizing.
+  // (Within the backtrack too: the re-sizes of run() are sizings like any other. Only
+  // after the backtrack, it missed the cow's back, where the layers of a backtrack
+  // hold together only with WAS's reading.)
+  pop_layer();
+  z_ = z0;
+  last_thickness_ = last0;
+  pending_ = pending0;
+  was_rescue_ = true;
+  Built r = size_layer_once(strict);
+  was_rescue_ = false;
+  if (r.choice.within_tol) return r;
+  pop_layer();
+  push_layer(b.choice.z_top, b.choice.contours);
+  z_ = b.choice.z_top;
+  last_thickness_ = b.choice.z_top - b.choice.z_bottom;
+  pending_ = b.pending_out;
+  return b;
+}
+
+ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict) {
   Built built;
   LayerChoice& out = built.choice;
   out.z_bottom = z_;
@@ -789,27 +815,6 @@ std::vector<LayerChoice> ThicknessSearch::run(const std::function<void(double)>&
       }
       layers.push_back(std::move(again));
       if (top) break;
-    }
-    if (!b.choice.within_tol && p_.scan && p_.contour.method == ContourMethod::ansas) {
-      // No thickness holds with ANSAS's loops, even after the backtrack: this layer is
-      // sized again with WAS's as a second reading of a slab whose ANSAS loops fail. If
-      // that holds, it stands; if not, the first sizing.
-      pop_layer();
-      z_ = b.choice.z_bottom;
-      pending_ = b.pending_in;
-      last_thickness_ = layers.empty() ? 0.0 : layers.back().choice.z_top - layers.back().choice.z_bottom;
-      was_rescue_ = true;
-      Built r = size_layer(false);
-      was_rescue_ = false;
-      if (r.choice.within_tol) {
-        b = std::move(r);
-      } else {
-        pop_layer();
-        push_layer(b.choice.z_top, b.choice.contours);
-        z_ = b.choice.z_top;
-        last_thickness_ = b.choice.z_top - b.choice.z_bottom;
-        pending_ = b.pending_out;
-      }
     }
     layers.push_back(std::move(b));
     if (progress) progress(layers.back().choice.z_top);

@@ -141,6 +141,7 @@ class ThicknessSearch {
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   Built size_layer(bool strict);
+  Built size_layer_once(bool strict);
   Paths fill_enclosed_holes(const Paths& region, double z_top, bool top) const;
   void push_layer(double z_top, const Paths& contours);
   void pop_layer();
@@ -156,7 +157,7 @@ class ThicknessSearch {
   std::vector<std::size_t> pending_;    // given to the layer being sized
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
   double t_limit_ = std::numeric_limits<double>::infinity();  // a backtrack's cap on the next size_layer, mm
-  bool was_rescue_ = false;  // ANSAS: read a failing slab's WAS loops too (run)
+  bool was_rescue_ = false;  // ANSAS: read a failing slab's WAS loops too (size_layer)
   LayeredSolid solid_;
   std::vector<Paths> regions_;
   Paths through_holes_;                 // empty_columns(): no material there in any layer
