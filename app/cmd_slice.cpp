@@ -213,6 +213,15 @@ int run_slice(const SliceOptions& o) {
   if (!r.outliers.empty())
     fmt::print("{}, see the report{}\n", outliers_line(r.outliers),
                o.report.empty() ? " (--report FILE lists them)" : " " + o.report);
+  if (!r.ansas_fallback_layers.empty()) {
+    // An operator who asked for ANSAS is told where its loops were not used.
+    std::string which;
+    for (std::size_t k = 0; k < r.ansas_fallback_layers.size() && k < 8; ++k)
+      which += (k ? ", " : "") + std::to_string(r.ansas_fallback_layers[k]);
+    if (r.ansas_fallback_layers.size() > 8) which += ", ...";
+    fmt::print("ANSAS: {} of {} layers use WAS's loops (ANSAS closed none, or none held): {}\n",
+               r.ansas_fallback_layers.size(), stack.size(), which);
+  }
   int rc = 0;
   if (err.over_tol > 0) {
     fmt::print(stderr,
