@@ -220,26 +220,43 @@ TEST(ScanSurface, BesideTheBlurredBottomEdgeOfASteepFaceIsUnscanned) {
 }
 
 TEST(ScanSurface, AFoldIsNotAnEdge) {
-  // A leg meeting a body: two randomly sampled faces at a right angle along a line (an
-  // L in section, a concave fold). The centroid test may flag points along the fold,
-  // but the other face is there: none is on an edge, and a sample in the fold's corner,
-  // off both faces, is measured, not "unscanned".
+  // A leg meeting a body, as the cow's do: a vertical cylinder (radius 3, z -3..0) under
+  // a horizontal face (z 0, sampled outside the cylinder: the leg's top is inside the
+  // body), both at random, 40 points per mm², noise ±0.05 mm (about 0.4 of the spacing,
+  // the cow's). The centroid test flags points along the fold; but the other face is
+  // there, so none of them is on an edge, and a sample in the fold's corner, off both
+  // faces, is measured, not "unscanned".
   Rng rng(23);
+  constexpr double R = 3.0;
   std::vector<Eigen::Vector3d> v;
-  for (int i = 0; i < 6000; ++i) v.emplace_back(rng.sym(1.0), rng.range(0.0, 1.0), rng.sym(0.005));  // floor
-  for (int i = 0; i < 6000; ++i) v.emplace_back(rng.sym(1.0), rng.sym(0.005), rng.range(0.0, 1.0));  // wall
+  auto jitter = [&] { return Eigen::Vector3d(rng.sym(0.05), rng.sym(0.05), rng.sym(0.05)); };
+  while (v.size() < 40 * 50) {  // the face: a ring of radii 3..5 (50 mm²)
+    const Eigen::Vector3d q(rng.sym(5.0), rng.sym(5.0), 0.0);
+    const double r = q.head<2>().norm();
+    if (r >= R && r <= 5.0) v.push_back(q + jitter());
+  }
+  for (int i = 0; i < 40 * 57; ++i) {  // the leg: 2πR × 3 (57 mm²)
+    const double a = 2 * kPi * rng.uniform(), z = -3.0 * rng.uniform();
+    v.push_back(Eigen::Vector3d(R * std::cos(a), R * std::sin(a), z) + jitter());
+  }
   CloudPoints pts(static_cast<Eigen::Index>(v.size()), 3);
   for (std::size_t i = 0; i < v.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
   const ScanSurface s(pts);
+  std::size_t at_fold = 0, flagged = 0, edge = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Eigen::Vector3d p = pts.row(static_cast<Eigen::Index>(i)).transpose();
-    if (std::fabs(p.x()) < 0.6 && p.y() < 0.1 && p.z() < 0.1) {
-      EXPECT_FALSE(s.on_edge(i)) << p.transpose();
-    }
+    if (std::fabs(p.head<2>().norm() - R) > 0.4 || std::fabs(p.z()) > 0.4) continue;
+    ++at_fold;
+    flagged += s.on_boundary(i) ? 1 : 0;
+    edge += s.on_edge(i) ? 1 : 0;
   }
+  ASSERT_GT(at_fold, 100u);
+  EXPECT_GE(flagged, 4u) << "the fold must trip the centroid test for this to test anything";
+  EXPECT_EQ(edge, 0u) << flagged << " flagged of " << at_fold;
   for (int i = 0; i < 100; ++i) {
-    const Eigen::Vector3d q(rng.sym(0.6), rng.range(0.03, 0.1), rng.range(0.03, 0.1));
-    EXPECT_FALSE(s.sample(q).unscanned) << q.transpose();
+    const double a = 2 * kPi * rng.uniform();
+    const double r = R + rng.range(0.1, 0.3), z = -rng.range(0.1, 0.3);
+    EXPECT_FALSE(s.sample({r * std::cos(a), r * std::sin(a), z}).unscanned);
   }
 }
 
