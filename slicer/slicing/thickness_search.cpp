@@ -264,7 +264,7 @@ std::pair<double, bool> ThicknessSearch::candidate_top(double t) const {
   return {zt, top};
 }
 
-ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) const {
+ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool was_reading) const {
   Candidate c;
   const auto [zt, top] = candidate_top(t);
   c.top = top;
@@ -524,10 +524,10 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
   }
   // ANSAS's loops over a gently sloping face (a wide band of points in a thin slab)
   // break into many. When no thickness of a layer holds with ANSAS's loops, the layer is
-  // sized again (size_layer, was_rescue_) with the same slab's WAS loops read where
+  // sized again (size_layer, was_reading) with the same slab's WAS loops read where
   // ANSAS's fail, with the same moves, kept only if they hold. Reported per layer as
   // WAS's walls (ansas_fallback_layers), as when ANSAS closes no loop.
-  if (!c.ok && was_rescue_ && !c.wall_fallback && slab.fit.size() >= 8) {
+  if (!c.ok && was_reading && !c.wall_fallback && slab.fit.size() >= 8) {
     LayerContourParams cp = p_.contour;
     cp.method = ContourMethod::was;
     LayerContours lc = build_layer_contours(slab, cp);
@@ -558,7 +558,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict) cons
 ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   const double z0 = z_, last0 = last_thickness_;
   const std::vector<std::size_t> pending0 = pending_;
-  Built b = size_layer_once(strict);
+  Built b = size_layer_once(strict, false);
   if (b.choice.within_tol || !p_.scan || p_.contour.method != ContourMethod::ansas) return b;
   // No thickness holds with ANSAS's loops: again, with WAS's as a second reading of a
   // slab whose ANSAS loops fail. If that holds, it stands; if not, the first sizing.
@@ -569,9 +569,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   z_ = z0;
   last_thickness_ = last0;
   pending_ = pending0;
-  was_rescue_ = true;
-  Built r = size_layer_once(strict);
-  was_rescue_ = false;
+  Built r = size_layer_once(strict, true);
   if (r.choice.within_tol) return r;
   pop_layer();
   push_layer(b.choice.z_top, b.choice.contours);
@@ -581,7 +579,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   return b;
 }
 
-ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict) {
+ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_reading) {
   Built built;
   LayerChoice& out = built.choice;
   out.z_bottom = z_;
@@ -607,7 +605,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict) {
     auto it = known(t);
     if (it == judged.end()) {
       ++evals;
-      Candidate c = evaluate(t, strict);
+      Candidate c = evaluate(t, strict, was_reading);
       it = judged.emplace(c.z_top, std::move(c)).first;
     }
     return it->second;
@@ -618,8 +616,8 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict) {
       return std::pair<Candidate, Candidate>{eval1(ta), eval1(tb)};
     evals += 2;
     std::pair<Candidate, Candidate> r;
-    tbb::parallel_invoke([&] { r.first = evaluate(ta, strict); },
-                         [&] { r.second = evaluate(tb, strict); });
+    tbb::parallel_invoke([&] { r.first = evaluate(ta, strict, was_reading); },
+                         [&] { r.second = evaluate(tb, strict, was_reading); });
     judged.emplace(r.first.z_top, r.first);
     judged.emplace(r.second.z_top, r.second);
     return r;

@@ -137,11 +137,12 @@ class ThicknessSearch {
   std::pair<double, bool> candidate_top(double t) const;
   double rough_thickness(double t_max) const;
   // Judge a candidate thickness for the layer on z_: const, so several run at once.
-  Candidate evaluate(double t, bool strict) const;
+  // was_reading (ANSAS): where ANSAS's loops fail, read the slab's WAS loops too.
+  Candidate evaluate(double t, bool strict, bool was_reading) const;
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   Built size_layer(bool strict);
-  Built size_layer_once(bool strict);
+  Built size_layer_once(bool strict, bool was_reading);
   Paths fill_enclosed_holes(const Paths& region, double z_top, bool top) const;
   void push_layer(double z_top, const Paths& contours);
   void pop_layer();
@@ -157,7 +158,6 @@ class ThicknessSearch {
   std::vector<std::size_t> pending_;    // given to the layer being sized
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
   double t_limit_ = std::numeric_limits<double>::infinity();  // a backtrack's cap on the next size_layer, mm
-  bool was_rescue_ = false;  // ANSAS: read a failing slab's WAS loops too (size_layer)
   LayeredSolid solid_;
   std::vector<Paths> regions_;
   Paths through_holes_;                 // empty_columns(): no material there in any layer
