@@ -5,7 +5,35 @@
 #include <cmath>
 #include <limits>
 
+#include "slicer/geometry/delaunay2.h"
+
 namespace cloudrp {
+
+namespace {
+
+// The point of triangle abc nearest to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+}  // namespace
 
 ScanSurface::ScanSurface(const CloudPoints& points, const ScanSurfaceParams& params)
     : points_(points),
@@ -157,6 +185,183 @@ bool ScanSurface::on_edge(std::size_t i) const {
   return edge;
 }
 
+double ScanSurface::mesh_distance(const Eigen::Vector3d& q, const std::size_t* idx, const double* d2, std::size_t n,
+                                  const Eigen::Vector3d& c, const Eigen::Matrix3d& axes) const {
+  double best2 = d2[0];  // the vertices count: never more than the point distance
+  if (n < 3) return std::sqrt(best2);
+  std::vector<Eigen::Vector3d> v(n);
+  for (std::size_t j = 0; j < n; ++j) v[j] = points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+  const Eigen::Vector3d nrm = axes.col(0), u = axes.col(2), w = axes.col(1);
+  std::vector<std::array<double, 2>> flat(n);
+  for (std::size_t j = 0; j < n; ++j) flat[j] = {(v[j] - c).dot(u), (v[j] - c).dot(w)};
+  const double max_edge2 = p_.mesh_max_edge * p_.mesh_max_edge * d2[n - 1];
+  const double min_cos = std::cos(p_.mesh_max_tilt);
+  const double max_turn = std::cos(p_.mesh_max_turn);
+  for (const auto& t : delaunay2(flat)) {
+    const Eigen::Vector3d &a = v[t[0]], &b = v[t[1]], &e = v[t[2]];
+    if ((b - a).squaredNorm() > max_edge2 || (e - b).squaredNorm() > max_edge2 || (a - e).squaredNorm() > max_edge2)
+      continue;
+    const Eigen::Vector3d tn = (b - a).cross(e - a);
+    const double len = tn.norm();
+    if (!(len > 0) || std::fabs(tn.dot(nrm)) < min_cos * len) continue;
+    // Not across a gap between two faces: a triangle whose vertex lies on a face (a planar
+    // neighbourhood) at more than mesh_max_turn to it joins points of different faces
+    // (seen from inside a corner, or where one face hides behind another).
+    bool across = false;
+    for (int k = 0; k < 3 && !across; ++k) {
+      const Plane& pk = plane(idx[t[static_cast<std::size_t>(k)]]);
+      across = pk.planar && std::fabs(pk.normal.dot(tn)) < max_turn * len;
+    }
+    if (across) continue;
+    best2 = std::min(best2, (closest_on_triangle(q, a, b, e) - q).squaredNorm());
+  }
+  return std::sqrt(best2);
+}
+
+double ScanSurface::faces_distance(const Eigen::Vector3d& q, const std::size_t* idx, const double* d2,
+                                   std::size_t n) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (n < 6) return kInf;
+  // Faces: the planar neighbourhoods among q's nearest, grouped by plane (normals within
+  // face_angle, centres on the first member's plane within a quarter of its radius).
+  struct Face {
+    Eigen::Vector3d ref{0, 0, 0}, normal{0, 0, 0}, centre{0, 0, 0};
+    double ref_offset = 0, reach2 = 0;
+    std::vector<std::size_t> members;  // indices into idx
+  };
+  std::vector<Face> faces;
+  const double same = std::cos(p_.face_angle);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Plane& pj = plane(idx[j]);
+    if (!pj.planar) continue;
+    Face* home = nullptr;
+    for (Face& f : faces) {
+      if (std::fabs(f.ref.dot(pj.normal)) < same) continue;
+      if (std::fabs(f.ref.dot(pj.centre) - f.ref_offset) > 0.25 * std::sqrt(f.reach2)) continue;
+      home = &f;
+      break;
+    }
+    if (!home) {
+      faces.push_back(Face{});
+      home = &faces.back();
+      home->ref = pj.normal;
+      home->ref_offset = pj.normal.dot(pj.centre);
+      home->reach2 = pj.radius2;
+    }
+    home->normal += home->ref.dot(pj.normal) >= 0 ? pj.normal : Eigen::Vector3d(-pj.normal);
+    home->centre += pj.centre;
+    home->members.push_back(j);
+  }
+  // The faces: the largest group, then each next largest that meets every face kept so
+  // far at edge_angle or more, and whose members' points lie on its plane. (A
+  // neighbourhood that straddles the edge with a few points of the other face is still
+  // nearly planar, tilted between the faces; along the edge such neighbourhoods make a
+  // small group of their own, a chamfer that is not there: at about half the edge's
+  // angle from either face, its members' points on the faces, off its plane.)
+  const double sharp = std::cos(p_.edge_angle);
+  std::stable_sort(faces.begin(), faces.end(),
+                   [](const Face& a, const Face& b) { return a.members.size() > b.members.size(); });
+  std::vector<Face> kept;
+  for (Face& f : faces) {
+    if (f.members.size() < 3) break;
+    f.normal.normalize();
+    bool apart = true;
+    for (const Face& k : kept) apart = apart && std::fabs(k.normal.dot(f.normal)) <= sharp;
+    if (!apart) continue;
+    // The face's plane through its members' own points (each lies on the face, even
+    // where its neighbourhood, tilted by the other face's points, does not).
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t j : f.members) c += points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+    c /= static_cast<double>(f.members.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t j : f.members) {
+      const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - c;
+      cov += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(cov);
+    // Members along a line (a row beside the edge) leave the plane unfixed about it: then
+    // the mean of their planes' normals, through their points' centroid.
+    if (f.members.size() >= 4 && es.eigenvalues()(1) > 0.1 * es.eigenvalues()(2)) {
+      // On its plane: residuals (√λ0) under half the members' spread across it (√λ1).
+      if (es.eigenvalues()(0) > 0.25 * es.eigenvalues()(1)) continue;
+      f.normal = es.eigenvectors().col(0).normalized();
+      bool still_apart = true;
+      for (const Face& k : kept) still_apart = still_apart && std::fabs(k.normal.dot(f.normal)) <= sharp;
+      if (!still_apart) continue;
+    }
+    f.centre = c;
+    kept.push_back(std::move(f));
+  }
+  if (kept.size() < 2) return kInf;  // no sharp edge
+  // Each face is its plane on its own side of its lines of intersection with the other
+  // faces; the distance is to the nearest face's region, where that region's nearest
+  // point lies near the face's own points (no face is extended past its data).
+  const double reach2 = d2[n - 1];
+  double best = kInf;
+  for (std::size_t a = 0; a < kept.size(); ++a) {
+    const Face& fa = kept[a];
+    struct Line {
+      Eigen::Vector3d x, dir, m;  // a point, the direction, the in-plane normal toward the face
+    };
+    std::vector<Line> lines;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t j : fa.members) mean += points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
+    mean /= static_cast<double>(fa.members.size());
+    for (std::size_t b = 0; b < kept.size(); ++b) {
+      if (b == a) continue;
+      const Face& fb = kept[b];
+      // Only faces of a sharp edge bound each other (a plane tilted by a point or two of
+      // the other face, a few degrees off its own face, would cut that face short).
+      if (std::fabs(fa.normal.dot(fb.normal)) > sharp) continue;
+      const Eigen::Vector3d dir = fa.normal.cross(fb.normal);
+      const Eigen::Vector3d u = dir.normalized();
+      // The point of both planes nearest to the face's centre.
+      Eigen::Matrix3d M;
+      M.row(0) = fa.normal.transpose();
+      M.row(1) = fb.normal.transpose();
+      M.row(2) = u.transpose();
+      const Eigen::Vector3d rhs(fa.normal.dot(fa.centre), fb.normal.dot(fb.centre), u.dot(fa.centre));
+      const Eigen::Vector3d x = M.colPivHouseholderQr().solve(rhs);
+      Eigen::Vector3d m = fa.normal.cross(u);
+      if (m.dot(mean - x) < 0) m = -m;
+      lines.push_back({x, u, m});
+    }
+    auto inside = [&](const Eigen::Vector3d& y, std::size_t skip) {
+      for (std::size_t l = 0; l < lines.size(); ++l)
+        if (l != skip && lines[l].m.dot(y - lines[l].x) < -1e-9) return false;
+      return true;
+    };
+    auto near_data = [&](const Eigen::Vector3d& y) {
+      for (std::size_t j : fa.members)
+        if ((points_.row(static_cast<Eigen::Index>(idx[j])).transpose() - y).squaredNorm() <= reach2) return true;
+      return false;
+    };
+    const Eigen::Vector3d qa = q - fa.normal * fa.normal.dot(q - fa.centre);
+    auto consider = [&](const Eigen::Vector3d& y) {
+      if (near_data(y)) best = std::min(best, (q - y).norm());
+    };
+    if (inside(qa, lines.size())) {
+      consider(qa);
+      continue;
+    }
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      const Line& L = lines[l];
+      const Eigen::Vector3d y = L.x + L.dir * L.dir.dot(q - L.x);  // q's foot on the line
+      if (inside(y, l)) consider(y);
+      for (std::size_t k = l + 1; k < lines.size(); ++k) {
+        // Where two lines of the face meet (a corner): in the face's plane.
+        const Line& K = lines[k];
+        const double den = L.dir.dot(K.m);
+        if (std::fabs(den) < 1e-9) continue;
+        const Eigen::Vector3d v = L.x + L.dir * (K.m.dot(K.x - L.x) / den);
+        if (inside(v, lines.size())) consider(v);
+      }
+    }
+  }
+  return best;
+}
+
 Eigen::Vector3d ScanSurface::nearest(const Eigen::Vector3d& q) const {
   std::size_t i = 0;
   double d2 = 0;
@@ -172,10 +377,23 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.distance = std::numeric_limits<double>::infinity();
     return s;
   }
+  // One query serves the opening test (its 8 nearest) and the local model (mesh_k).
   constexpr std::size_t kProbe = 8;
-  std::size_t idx[kProbe];
-  double dd[kProbe];
-  const std::size_t m = tree_.knn(q.data(), kProbe, idx, dd);
+  const std::size_t want = std::max(kProbe, std::max<std::size_t>(p_.mesh_k, 3));
+  std::size_t idx_buf[64];
+  double dd_buf[64];
+  std::vector<std::size_t> idx_heap;
+  std::vector<double> dd_heap;
+  std::size_t* idx = idx_buf;
+  double* dd = dd_buf;
+  if (want > 64) {
+    idx_heap.resize(want);
+    dd_heap.resize(want);
+    idx = idx_heap.data();
+    dd = dd_heap.data();
+  }
+  const std::size_t n_all = tree_.knn(q.data(), want, idx, dd);
+  const std::size_t m = std::min(kProbe, n_all);
   const std::size_t i = idx[0];
   const double d2 = dd[0];
   s.distance = std::sqrt(d2);
@@ -229,22 +447,83 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.unscanned = true;
     return s;
   }
-  // The nearest planar neighbourhood that q projects into, among its nearest points'
-  // (near an edge the nearest point's own is not planar, but a face's next to it is).
-  for (std::size_t j = 0; j < m; ++j) {
-    const Plane& pj = j == 0 ? pl : plane(idx[j]);
-    if (!pj.planar) continue;
-    const Eigen::Vector3d v = q - pj.centre;
-    const double along = pj.normal.dot(v);
-    const double tangential2 = v.squaredNorm() - along * along;
-    if (tangential2 <= pj.radius2) {
-      s.distance = std::fabs(along);
-      s.in_plane = true;
-      s.normal = pj.normal;
-      s.signed_distance = along;
-      break;
+  // The local model: the least-squares plane of q's mesh_k nearest points where they are
+  // planar, clean and q lies among them (not past their side); where they are planar but
+  // q lies off their middle (a gap of the sampling beside it), the plane of its
+  // boundary_k nearest on the same terms; otherwise the least of their local
+  // triangulation, the faces of a sharp edge and a plane that was not clean.
+  struct Local {
+    Eigen::Vector3d c{0, 0, 0};
+    Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // eigenvectors, ascending
+    bool planar = false, centred = false, clean = false;
+    double along = 0;
+  };
+  auto local = [&](const std::size_t* ids, const double* d2s, std::size_t n) {
+    Local l;
+    for (std::size_t j = 0; j < n; ++j) l.c += points_.row(static_cast<Eigen::Index>(ids[j])).transpose();
+    l.c /= static_cast<double>(n);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t j = 0; j < n; ++j) {
+      const Eigen::Vector3d d = points_.row(static_cast<Eigen::Index>(ids[j])).transpose() - l.c;
+      cov += d * d.transpose();
     }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(cov);
+    l.axes = es.eigenvectors();
+    l.axes.col(0).normalize();
+    const Eigen::Vector3d ev = es.eigenvalues();
+    const double sum = ev.sum();
+    const Eigen::Vector3d v = q - l.c;
+    l.along = l.axes.col(0).dot(v);
+    const double tangential2 = v.squaredNorm() - l.along * l.along;
+    l.planar = n >= 3 && sum > 0 && ev(0) / sum <= p_.max_variation;
+    // Clean: the nearest points' own planes agree with it (none straddles an edge, none
+    // is tilted away), so no other face has tilted it. (Planar or not: on a dense, noisy
+    // scan a small neighbourhood's variation is mostly noise, its normal still sound.)
+    l.clean = l.planar;
+    const double agree = std::cos(p_.agree_angle);
+    for (std::size_t j = 0; j < m && l.clean; ++j) {
+      const Plane& pj = plane(idx[j]);
+      l.clean = std::fabs(pj.normal.dot(l.axes.col(0))) >= agree;
+    }
+    l.centred = tangential2 <= 0.25 * d2s[n - 1];
+    return l;
+  };
+  auto measures = [&](const Local& l) {
+    if (!l.planar || !l.centred) return false;
+    s.distance = std::fabs(l.along);
+    s.in_plane = true;
+    s.normal = l.axes.col(0);
+    s.signed_distance = l.along;
+    return true;
+  };
+  const std::size_t n = std::min(n_all, want);
+  const Local near = local(idx, dd, n);
+  if (near.clean && near.centred) {
+    measures(near);
+    return s;
   }
+  measures(near);
+  // A plane that is planar but not clean may be tilted by a few points of another face
+  // (next to an edge): the triangulation and the faces of an edge check it, and the
+  // least stands.
+  const std::size_t kw = std::min(4 * std::max(p_.k, p_.boundary_k), size());
+  std::vector<std::size_t> iw(kw);
+  std::vector<double> dw(kw);
+  const std::size_t nw = tree_.knn(q.data(), kw, iw.data(), dw.data());
+  const std::size_t nb = std::min(nw, std::max(p_.k, p_.boundary_k));
+  if (!s.in_plane && near.planar && !near.centred && nb > n) {
+    const Local wide = local(iw.data(), dw.data(), nb);
+    if (measures(wide) && wide.clean) return s;
+  }
+  // The least of the triangulation and the faces of a sharp edge: each overestimates
+  // where the other does not (the triangulation across a gap beside the edge, the faces
+  // where few neighbourhoods are planar, at a corner). The least may be short inside an
+  // edge, where a triangle bridges a gap of the sampling (see the header).
+  const double other = std::min(mesh_distance(q, idx, dd, n, near.c, near.axes), faces_distance(q, iw.data(), dw.data(), nw));
+  if (s.in_plane && s.distance <= other) return s;
+  s = ScanSample{};
+  s.distance = other;
   return s;
 }
 

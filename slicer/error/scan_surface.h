@@ -1,22 +1,52 @@
 // scan_surface.h — the scanned surface as an inspector models it: the distance from any
 // point in space to the surface a point cloud samples.
 //
-// Input: the cloud (#P by 3, mm, build coordinates). Model (the usual cloud-to-cloud
-// local model, as CloudCompare's "local model" distance): for a query q, take its 8
-// nearest cloud points p_j, nearest first; for each, the least-squares plane of p_j's k
-// nearest points (centroid c, unit normal n, radius r = distance from p_j to its k-th
-// neighbour). The first that is planar (surface variation λ0 / (λ0+λ1+λ2) <=
-// max_variation) and onto which q projects within r of c gives the distance |n·(q − c)|;
-// if none does — q beyond every neighbourhood, or at a sharp edge or corner where no
-// plane fits — it is the point distance |q − p_0|. (Near an edge the nearest point's own
-// neighbourhood straddles both faces; a face's plane next to it still measures.)
+// Input: the cloud (#P by 3, mm, build coordinates). Model (a cloud-to-cloud local
+// model, after CloudCompare's "local model" distance; unlike it, a clean plane's
+// distance is not cut to the nearest point's, which would measure to the noise's upper
+// envelope, short by up to the noise), for a query q:
+//  1. the plane: the least-squares plane of q's mesh_k nearest points (centroid c, unit
+//     normal n). It measures, |n·(q − c)|, where it is planar (surface variation
+//     λ0 / (λ0+λ1+λ2) <= max_variation), q projects near its middle (within half the
+//     neighbourhood's radius of c: not past the data's side), and it is clean: the
+//     normals of the cached planes of q's 8 nearest points (each point's k nearest)
+//     agree with it within agree_angle — so no point of another face has tilted it.
+//     Where the plane is planar but q lies off its middle (a gap of a random sampling
+//     beside q), the plane of its boundary_k nearest, on the same terms.
+//  2. otherwise (an edge or corner, a gap, a tip; or a plane that is not clean, then the
+//     least of it and these): the local triangulation — the Delaunay triangulation of
+//     q's mesh_k nearest points seen in their least-squares plane, triangles steeper
+//     than mesh_max_tilt to it, with an edge over mesh_max_edge radii, or turned more
+//     than mesh_max_turn from a vertex's own (planar) plane — one that joins two faces
+//     across a gap, seen from inside a corner — left out, the vertices kept (so never
+//     more than the point distance) — or, nearer, the faces of
+//     a sharp edge: the planar neighbourhoods among q's 4·boundary_k nearest, grouped
+//     into faces (normals within face_angle, on one plane); the largest, and each next
+//     largest that meets all kept at edge_angle or more and whose members' points lie
+//     on its plane (a neighbourhood straddling the edge is nearly planar too, tilted
+//     between the faces: such make small groups, chamfers that are not there, at about
+//     half the edge's angle from either face and with their points off their plane).
+//     Each face is its plane (through its members' points) bounded by its lines of
+//     intersection with the others, on its own points' side, and counts only where its
+//     nearest point to q lies near its own points (no face runs past its data).
 //
-// What it does with noise: the plane averages k points, so noise of σ adds about σ/√k
-// to a distance measured in a plane, and about σ where the point distance is used. With
-// sharp edges: a neighbourhood across the edge is not planar and is never used (a tilted
-// plane across an edge would underestimate); the faces' planes on either side measure,
-// and where none reaches, the point distance overestimates by at most about the spacing. Both are approximations of the
-// distance to the (unknown) surface and are documented as such in docs/slicing.md.
+// What it does with noise: the plane averages mesh_k points, so noise of σ adds about
+// σ/4 to a distance measured in a plane; the triangulation interpolates its vertices, so
+// it adds up to about σ, in either sense. With sharp edges: a random sampling leaves
+// gaps of up to four spacings along a long edge, where the point distance (the earlier
+// model's fall-back) read twice ε on a block sampled at 60 points per mm², ε 0.1. Now
+// the faces' model is exact at an edge up to their noise however sparse the sampling
+// beside it, where it finds the faces; at a corner, where few neighbourhoods are
+// planar, it may find a face poorly, and the triangulation measures (the true box of
+// ScanSurface.ARandomlySampledBoxIsNearItsOwnSurfaceAtItsEdgesAndCorners: within 0.092
+// mm of that scan everywhere, where the point distance put it 0.21 mm off). Short: inside an edge, beside a gap, a triangle across
+// the gap cuts the edge (a wall cutting a box's edge by 0.15 mm along the diagonal,
+// 0.106 mm from both faces, read 0.045-0.10 mm); a wall thinner than about the
+// neighbourhood's radius may be bridged the same way, and a query inside it measures
+// short by up to half its thickness. The faces' model needs two faces at 50° or more: a
+// rounded edge (a fillet wider than the neighbourhood) is a smooth surface, measured by
+// the plane or the triangulation. All are approximations of the distance to the
+// (unknown) surface and are documented as such in docs/slicing.md.
 //
 // Openings of the scan: a scan is often open (the face an object stood on, an occluded
 // patch, the thesis trihedron's open ring). A cloud point is on the scan's boundary
@@ -63,18 +93,26 @@ namespace cloudrp {
 struct ScanSurfaceParams {
   std::size_t k = 16;           // neighbours of a local plane
   double max_variation = 0.02;  // planarity limit λ0 / (λ0+λ1+λ2)
+  double agree_angle = 0.2617993877991494;  // rad (15°): the nearest points' planes agree with q's within
   std::size_t boundary_k = 32;  // neighbours of the boundary test (more than k: see fit())
   double boundary_gap = 2.0943951023931957;  // angular gap (rad, 120°) that marks a boundary point
   double boundary_shift = 1.0;  // or: their centroid this far off, in in-plane standard deviations
   std::size_t edge_neighbours = 2;  // flagged among a boundary point's boundary_k that make it an edge
+  std::size_t mesh_k = 16;           // points of the local triangulation (where no plane measures)
+  double mesh_max_tilt = 1.3962634015954636;  // rad (80°): steeper triangles are left out of it
+  double mesh_max_edge = 1.5;        // longest triangle edge, in radii of the mesh_k neighbourhood
+  double mesh_max_turn = 0.5235987755982988;  // rad (30°): a triangle this far off a vertex's face is left out
+  double face_angle = 0.17453292519943295;  // rad (10°): planes of one face of an edge differ by less
+  double edge_angle = 0.8726646259971648;   // rad (50°): faces this far apart make a sharp edge
 };
 
 struct ScanSample {
   double distance = 0.0;   // mm
   bool unscanned = false;  // beyond the scan's boundary: no data to compare with
-  // When a local plane measured the distance: its unit normal (either sense) and the
-  // signed distance along it, normal·(q − centre) (|signed| == distance). Otherwise
-  // in_plane is false (the point distance was used) and these are zero.
+  // When a clean local plane measured the distance: its unit normal (either sense) and
+  // the signed distance along it, normal·(q − centre) (|signed| == distance, or more
+  // where the nearest point was nearer and gave the distance). Otherwise in_plane is
+  // false (the triangulation or the faces measured) and these are zero.
   bool in_plane = false;
   Eigen::Vector3d normal{0, 0, 0};
   double signed_distance = 0.0;  // mm
@@ -120,6 +158,14 @@ class ScanSurface {
     Eigen::Vector3d gap{0, 0, 0};  // unit, in the tangent plane: toward the opening
   };
   Plane fit(std::size_t i) const;
+  // Distance from q to the local triangulation of its n nearest points idx (squared
+  // distances d2, nearest first), seen in their least-squares plane (centroid c, axes:
+  // the covariance's eigenvectors, ascending).
+  double mesh_distance(const Eigen::Vector3d& q, const std::size_t* idx, const double* d2, std::size_t n,
+                       const Eigen::Vector3d& c, const Eigen::Matrix3d& axes) const;
+  // Distance from q to the faces of a sharp edge or corner among its n nearest points
+  // idx (squared distances d2, nearest first; see above); +inf where there is none.
+  double faces_distance(const Eigen::Vector3d& q, const std::size_t* idx, const double* d2, std::size_t n) const;
   const Plane& plane(std::size_t i) const;
 
   const CloudPoints& points_;

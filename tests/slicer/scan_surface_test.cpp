@@ -1,7 +1,8 @@
-// ScanSurface (slicer/error/scan_surface.h): the local-plane model against exact
-// distances — a noisy plane, a sphere, a box edge (point distance, never an
-// underestimate), the boundary of an open patch, and a randomly sampled closed surface,
-// which has none.
+// ScanSurface (slicer/error/scan_surface.h): the local model against exact distances —
+// a noisy plane, a sphere, a box edge (the faces' model), a randomly sampled box (its
+// own edges and corners within noise, a cut corner and a face run past its edge
+// measured), the boundary of an open patch, and a randomly sampled closed surface, which
+// has none.
 #include "slicer/error/scan_surface.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "slicer/cloud/cloud_kdtree.h"
 #include "tests/support/brute_force_geometry.h"
 
 namespace cloudrp {
@@ -59,7 +61,7 @@ TEST(ScanSurface, SphereDistanceIsRadial) {
   }
 }
 
-TEST(ScanSurface, AtASharpEdgeThePointDistanceIsUsed) {
+TEST(ScanSurface, AtASharpEdgeTheFacesMeasure) {
   // Two faces of a box meeting at the x axis: z = 0 for y >= 0, y = 0 for z <= 0.
   std::vector<Eigen::Vector3d> v;
   for (double x = -1; x <= 1; x += 0.05)
@@ -73,8 +75,92 @@ TEST(ScanSurface, AtASharpEdgeThePointDistanceIsUsed) {
   // Off the edge, outside the solid: the true distance is the distance to the edge.
   for (double d : {0.05, 0.1, 0.3}) {
     const Eigen::Vector3d q(0.0, -d / std::sqrt(2.0), d / std::sqrt(2.0));
-    EXPECT_GE(s.distance(q), d - 1e-9);      // never less than the truth
-    EXPECT_LE(s.distance(q), d + 0.05);      // more by at most the spacing
+    EXPECT_NEAR(s.distance(q), d, 1e-6) << d;
+  }
+  // Inside, cutting the edge: the nearer face.
+  for (double d : {0.05, 0.1, 0.2}) {
+    const Eigen::Vector3d q(0.3, d, -d);
+    EXPECT_NEAR(s.distance(q), d, 1e-6) << d;
+  }
+}
+
+// A box sampled at random, as a scanner that is not a line scanner samples it: every face
+// uniformly at `density` points per mm², Gaussian noise of σ on every coordinate.
+CloudPoints random_box(const Eigen::Vector3d& size, double density, double sigma, Rng& rng) {
+  std::vector<Eigen::Vector3d> v;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      const int n = static_cast<int>(density * size[a] * size[b]);
+      for (int i = 0; i < n; ++i) {
+        Eigen::Vector3d p;
+        p[axis] = side * size[axis];
+        p[a] = rng.range(0, size[a]);
+        p[b] = rng.range(0, size[b]);
+        v.push_back(p + sigma * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()));
+      }
+    }
+  CloudPoints c(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  return c;
+}
+
+TEST(ScanSurface, ARandomlySampledBoxIsNearItsOwnSurfaceAtItsEdgesAndCorners) {
+  // The block of issue 9 in small: 60 points per mm², σ 0.01 mm, ε 0.1. Its random
+  // sampling leaves gaps beside its edges wider than ε, where the point distance (the
+  // earlier model's fall-back) put the true box beyond ε: every sample of the box's own
+  // surface, edges and corners included, is now within ε of the scan (0.092 mm at worst,
+  // in a gap beside an edge where no face was found and the triangulation measured).
+  Rng rng(21);
+  const Eigen::Vector3d size(4, 3, 2);
+  const CloudPoints pts = random_box(size, 60, 0.01, rng);
+  const ScanSurface s(pts);
+  const CloudKdTree tree(pts);
+  double worst = 0, worst_point = 0;
+  int samples = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (double u = 0; u <= size[a] + 1e-9; u += 0.025)
+        for (double w = 0; w <= size[b] + 1e-9; w += 0.025) {
+          // Only the band within 0.3 mm of an edge of the face, where planes straddle.
+          if (u > 0.3 && u < size[a] - 0.3 && w > 0.3 && w < size[b] - 0.3) continue;
+          Eigen::Vector3d q;
+          q[axis] = side * size[axis];
+          q[a] = u;
+          q[b] = w;
+          const ScanSample sm = s.sample(q);
+          if (sm.unscanned) continue;  // a chance gap the boundary test reads as an opening
+          ++samples;
+          worst = std::max(worst, sm.distance);
+          std::size_t i = 0;
+          double d2 = 0;
+          tree.knn(q.data(), 1, &i, &d2);
+          worst_point = std::max(worst_point, std::sqrt(d2));
+        }
+    }
+  EXPECT_GT(samples, 20000);
+  EXPECT_GT(worst_point, 0.1) << "the sampling has gaps wider than ε beside its edges";
+  EXPECT_LT(worst, 0.1) << "worst point distance " << worst_point;
+}
+
+TEST(ScanSurface, ACutCornerOrAFaceRunOnPastItsEdgeOfARandomBoxIsMeasured) {
+  // Not lenient where it was made exact: a wall cutting the box's vertical edge, or a
+  // face carried on past the edge, measures beyond ε where it lies beyond ε. (Inside
+  // the edge a triangle across a gap of the sampling may measure a cut short: a cut of
+  // 0.15 mm along the diagonal, 0.106 mm from both faces, read 0.045-0.10 mm.)
+  Rng rng(22);
+  const Eigen::Vector3d size(4, 3, 2);
+  const CloudPoints pts = random_box(size, 60, 0.01, rng);
+  const ScanSurface s(pts);
+  for (double z = 0.5; z <= 1.5; z += 0.1) {
+    // Inside the edge x = 4, y = 3, 0.3 mm along the diagonal: 0.21 mm from both faces.
+    const Eigen::Vector3d cut(4 - 0.3 / std::sqrt(2.0), 3 - 0.3 / std::sqrt(2.0), z);
+    EXPECT_GT(s.distance(cut), 0.1) << z;
+    EXPECT_LT(s.distance(cut), 0.23) << z;
+    // The face x = 4 run on 0.15 mm past the edge y = 3.
+    const Eigen::Vector3d past(4, 3.15, z);
+    EXPECT_GT(s.distance(past), 0.12) << z;
   }
 }
 
