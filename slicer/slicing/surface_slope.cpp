@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -40,9 +41,11 @@ std::vector<float> surface_slope(const CloudPoints& pts, double h) {
   return out;
 }
 
-std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h, std::vector<float>* variation) {
+std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h, std::vector<float>* variation,
+                                             std::vector<float>* tilt_sd) {
   const std::size_t n = static_cast<std::size_t>(pts.rows());
   if (variation) variation->assign(n, 1.0f);
+  if (tilt_sd) tilt_sd->assign(n, std::numeric_limits<float>::infinity());
   std::vector<Eigen::Vector3f> out(n, Eigen::Vector3f::Zero());
   if (n == 0) return out;
   const Eigen::Vector3d lo = pts.colwise().minCoeff().transpose();
@@ -82,6 +85,7 @@ std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h, s
   // Per voxel: the normal of its 3×3×3 block.
   std::vector<Eigen::Vector3f> vnz(vkey.size(), Eigen::Vector3f::Zero());
   std::vector<float> vvar(vkey.size(), 1.0f);
+  std::vector<float> vsd(vkey.size(), std::numeric_limits<float>::infinity());
   tbb::parallel_for(std::size_t{0}, vkey.size(), [&](std::size_t v) {
     const std::uint64_t k = vkey[v];
     const std::int64_t ix = static_cast<std::int64_t>(k >> 42), iy = static_cast<std::int64_t>((k >> 21) & 0x1FFFFF),
@@ -107,10 +111,15 @@ std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h, s
     vnz[v] = nrm.cast<float>();
     const double total = es.eigenvalues().sum();
     vvar[v] = total > 0 ? static_cast<float>(es.eigenvalues()(0) / total) : 1.0f;
+    const double l1 = es.eigenvalues()(1);
+    // From fewer than 10 points the spread itself is too uncertain to bound the tilt: unknown.
+    if (l1 > 0 && sum.n >= 10) vsd[v] = static_cast<float>(std::sqrt(std::max(0.0, es.eigenvalues()(0)) / (l1 * sum.n)));
   });
   for (std::size_t i = 0; i < n; ++i) out[i] = vnz[voxel_of[i]];
   if (variation)
     for (std::size_t i = 0; i < n; ++i) (*variation)[i] = vvar[voxel_of[i]];
+  if (tilt_sd)
+    for (std::size_t i = 0; i < n; ++i) (*tilt_sd)[i] = vsd[voxel_of[i]];
   return out;
 }
 

@@ -28,7 +28,12 @@ std::vector<float> surface_slope(const CloudPoints& build_points, double scale_m
 // n_z >= 0); zero where a block has fewer than 4 points. `variation` (optional) gets the
 // block's surface variation λ0 / (λ0+λ1+λ2): near 0 on a plane, large across an edge or
 // a corner, where the normal is a blend of two faces' (1 where unknown).
+// `tilt_sd` (optional) gets the normal's standard error (rad), sqrt(λ0 / (λ1 · n)) over
+// the block's n points (inf where unknown, and from fewer than 10 points, whose spread
+// is itself too uncertain): the tilt that noise alone gives a normal fitted from few
+// points.
 std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& build_points, double scale_mm,
-                                             std::vector<float>* variation = nullptr);
+                                             std::vector<float>* variation = nullptr,
+                                             std::vector<float>* tilt_sd = nullptr);
 
 }  // namespace cloudrp
