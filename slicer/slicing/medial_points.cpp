@@ -87,8 +87,15 @@ Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
   };
   // Dense slabs: the walls are traced from every k-th point (in height order, so both
   // halves and every part of the slab keep their share); flat points are all kept.
-  const std::size_t k = prm.max_wall_points > 0 && all.size() > prm.max_wall_points
-                            ? (all.size() + prm.max_wall_points - 1) / prm.max_wall_points
+  std::size_t walls = all.size();
+  if (!prm.flat.empty()) {
+    walls = 0;
+    for (std::size_t i = all.begin; i < all.end; ++i) walls += prm.flat[i] ? 0 : 1;
+  }
+  // (Counted without the flat points, which are all kept: a slab over a large flat face
+  // would otherwise keep a few of its wall points.)
+  const std::size_t k = prm.max_wall_points > 0 && walls > prm.max_wall_points
+                            ? (walls + prm.max_wall_points - 1) / prm.max_wall_points
                             : 1;
   for (std::size_t i = h.lo.begin; i < h.lo.end; ++i)
     if ((i - all.begin) % k == 0 || (!prm.flat.empty() && prm.flat[i])) place(i, h.P, h.iP);
@@ -153,12 +160,20 @@ HalfSlabs analyse_half_slabs(const ZSortedCloud& cloud, double zb, double zt, bo
 }
 
 bool half_slab_bands_hold(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
-                          const HalfSlabParams& prm) {
+                          const HalfSlabParams& prm, double orphan_fraction) {
   Halves h = split(cloud, zb, zt, closed_top, prm);
-  if (h.flat_inside > 0) return false;  // a near-horizontal surface inside the slab
+  // A near-horizontal surface inside the slab. (Not one point in 500: on a sparse scan a
+  // wall point's normal, fitted from the few points around it, comes out vertical by
+  // chance now and then; a surface is many points.)
+  if (h.flat_inside > std::max<std::size_t>(4, h.slab.size() / 500)) return false;
   if (h.P.empty() && h.Q.empty()) return true;
   if (h.P.empty() || h.Q.empty()) return false;
   const PointGrid gP(h.P, 0.5 * prm.band_tol), gQ(h.Q, 0.5 * prm.band_tol);
+  // Orphans allowed (wall points with no partner in the other half within band_tol):
+  // none for the thesis's conditions, a fraction for a randomly sampled scan's.
+  const std::size_t allowed =
+      static_cast<std::size_t>(std::max(0.0, orphan_fraction) * static_cast<double>(h.P.size() + h.Q.size()));
+  std::atomic<std::size_t> orphans{0};
   std::atomic<bool> broken{false};
   auto scan = [&](const std::vector<Eigen::Vector2d>& pts, const std::vector<std::size_t>& idx,
                   const PointGrid& other, bool lower) {
@@ -169,13 +184,12 @@ bool half_slab_bands_hold(const ZSortedCloud& cloud, double zb, double zt, bool 
                           if (other.any_within(pts[i], prm.band_tol)) continue;
                           const bool cap = lower ? near_bottom(cloud, idx[i], zb, prm)
                                                  : near_top(cloud, idx[i], zt, prm);
-                          if (!cap) {
-                            if (std::getenv("CLOUDRP_TRACE_BAND"))
-                              std::fprintf(stderr, "band breaks at (%.3f %.3f %.3f) slab [%.3f, %.3f] lower=%d\n",
-                                           pts[i].x(), pts[i].y(), cloud.z(idx[i]), zb, zt, lower);
-                            broken.store(true, std::memory_order_relaxed);
-                            return;
-                          }
+                          if (cap || orphans.fetch_add(1, std::memory_order_relaxed) < allowed) continue;
+                          if (std::getenv("CLOUDRP_TRACE_BAND"))
+                            std::fprintf(stderr, "band breaks at (%.3f %.3f %.3f) slab [%.3f, %.3f] lower=%d\n",
+                                         pts[i].x(), pts[i].y(), cloud.z(idx[i]), zb, zt, lower);
+                          broken.store(true, std::memory_order_relaxed);
+                          return;
                         }
                       });
   };

@@ -68,8 +68,11 @@ HalfSlabs analyse_half_slabs(const ZSortedCloud& cloud, double z_bottom, double 
                              bool closed_top, const HalfSlabParams& params);
 
 // The band-width conditions alone: R1 <= band_tol and R2 <= band_tol (cap candidates
-// excepted). Stops at the first point that breaks them; cheaper than the analysis.
+// excepted), or, with orphan_fraction > 0, for all but that fraction of the wall points
+// (a quantile, not the maximum: on a randomly sampled scan a few points of a half-slab
+// have no partner in the other by chance however steep the wall). Stops once they are
+// broken; cheaper than the analysis.
 bool half_slab_bands_hold(const ZSortedCloud& cloud, double z_bottom, double z_top,
-                          bool closed_top, const HalfSlabParams& params);
+                          bool closed_top, const HalfSlabParams& params, double orphan_fraction = 0.0);
 
 }  // namespace cloudrp

@@ -12,6 +12,7 @@
 #include "slicer/cloud/outliers.h"
 #include "slicer/cloud/point_spacing.h"
 #include "slicer/error/scan_surface.h"
+#include "slicer/error/part_surface_error.h"
 #include "slicer/slicing/slope_shift.h"
 #include "slicer/slicing/surface_slope.h"
 #include "slicer/slicing/thickness_search.h"
@@ -71,9 +72,9 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // the z order and the near-horizontal surfaces at the scale of ε.
   std::optional<ZSortedCloud> sorted_storage;
   std::vector<Eigen::Vector3f> normals;
-  std::vector<float> variation;
+  std::vector<float> variation, tilt_sd;
   tbb::parallel_invoke([&] { sorted_storage.emplace(res.build_points); },
-                       [&] { normals = surface_normals(res.build_points, params.tol, &variation); });
+                       [&] { normals = surface_normals(res.build_points, params.tol, &variation, &tilt_sd); });
   const ZSortedCloud& sorted = *sorted_storage;
   // Which surfaces are caps' business. A surface at angle α from the horizontal lays a
   // band of points t / tan α wide into a slab of thickness t. At the thinnest slab that
@@ -88,15 +89,16 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   res.flat_nz = flat_nz;
   std::vector<std::uint8_t> flat(sorted.size()), level(sorted.size());
   std::vector<Eigen::Vector3f> sorted_normals(sorted.size());
-  std::vector<float> sorted_variation(sorted.size());
+  std::vector<float> sorted_variation(sorted.size()), sorted_tilt_sd(sorted.size());
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     sorted_normals[i] = normals[sorted.original_index(i)];
     sorted_variation[i] = variation[sorted.original_index(i)];
+    sorted_tilt_sd[i] = tilt_sd[sorted.original_index(i)];
     const double nz = std::fabs(static_cast<double>(sorted_normals[i].z()));
     flat[i] = nz >= flat_nz ? 1 : 0;
     level[i] = nz >= params.level_nz ? 1 : 0;
   }
-  const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals, sorted_variation);
+  const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals, sorted_variation, 0.05, 0.3, 2.0, sorted_tilt_sd);
   res.times.sort_s = seconds_since(t0);
 
   ThicknessSearchParams tp;
@@ -161,6 +163,16 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
     t0 = std::chrono::steady_clock::now();
     res.error = measure_shape_error(res.stack, res.build_points, params.tol);
     store_shape_error(res.stack, res.error);
+    if (!res.unheld_layers.empty()) {
+      // The search's verdict was on the stack as it stood: after a backtrack a layer
+      // sized strictly may leave points near its top that the next layer's cap then
+      // holds. What stands is the final stack's figures, both halves, as `check` finds.
+      const PartSurfaceError part = measure_part_surface_error(res.stack, scan, report_surface_params(params.tol));
+      std::vector<std::size_t> still;
+      for (const std::size_t k : res.unheld_layers)
+        if (res.stack.layers[k].err_3d > params.tol || part.layers[k].all().worst > params.tol) still.push_back(k);
+      res.unheld_layers = std::move(still);
+    }
     res.times.measure_s = seconds_since(t0);
   }
   return res;

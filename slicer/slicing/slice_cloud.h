@@ -66,7 +66,11 @@ struct SliceResult {
   SliceStageTimes times;
   std::vector<double> rough_thickness;     // per layer, mm
   std::vector<std::size_t> candidates;     // fine-search evaluations per layer
-  std::vector<std::size_t> unheld_layers;  // layers where no thickness held within ε
+  // Layers where no thickness held within ε when the search sized them, and which the
+  // final stack still leaves beyond ε one way or the other (a layer whose top points the
+  // layer above's cap came to hold is not one; with params.measure off, every layer the
+  // search could not hold).
+  std::vector<std::size_t> unheld_layers;
   std::vector<std::size_t> ansas_fallback_layers;  // --method ansas: layers with WAS's walls
   double spacing = 0.0;                    // estimated point spacing, mm
   double flat_nz = 0.0;                    // the |n_z| above which surfaces were left to caps

@@ -41,13 +41,13 @@ double ThicknessSearch::snap_top(double z_top, bool up) const {
   return z_platform_ + r * p_.step;
 }
 
-double ThicknessSearch::rough_thickness(double t_max) const {
+double ThicknessSearch::rough_thickness(double t_max, double* t_far) const {
   HalfSlabParams hp;
   hp.band_tol = p_.band_tol;
   hp.cap_tol = p_.cap_tol;
   hp.flat = flat_;
   const double zmax = cloud_.z_max();
-  auto band_ok = [&](double t) {
+  auto band_ok = [&](double t, double orphan_fraction = 0.0) {
     const bool top = z_ + t >= zmax;
     hp.top_is_cap = top;
     // As for the contours, a slab thinner than the window is judged on the window around
@@ -56,28 +56,59 @@ double ThicknessSearch::rough_thickness(double t_max) const {
     const double widen = std::max(0.0, 0.5 * (p_.contour_window - t));
     hp.reach_below = std::min(widen, z_ - z_platform_);
     hp.reach_above = top ? 0.0 : widen;
-    return half_slab_bands_hold(cloud_, z_, z_ + t, top, hp);
+    return half_slab_bands_hold(cloud_, z_, z_ + t, top, hp, orphan_fraction);
   };
-  // Grow from the minimum until the band fails (the thesis's find_thickness_layer, step
-  // 1: the band width is a local measure, a whole symmetric body can look "thin"), then
-  // bisect between the last thickness that held and the first that failed.
-  double lo = p_.min_layer;
-  double hi = -1;
-  for (double t = p_.min_layer;;) {
-    if (!band_ok(t)) {
-      hi = t;
-      break;
+  // Grow from `from` (known to hold) until the band fails (the thesis's
+  // find_thickness_layer, step 1: the band width is a local measure, a whole symmetric
+  // body can look "thin"), then bisect between the last thickness that held and the
+  // first that failed. `failed`: the first failure seen (t_max if none).
+  auto grow = [&](double from, double& failed, double orphans) {
+    double lo = from, hi = -1;
+    for (double t = std::min(t_max, from * p_.grow); lo < t_max;) {
+      if (!band_ok(t, orphans)) {
+        hi = t;
+        break;
+      }
+      lo = t;
+      t = std::min(t_max, t * p_.grow);
     }
-    lo = t;
-    if (t >= t_max) return t_max;
-    t = std::min(t_max, t * p_.grow);
-  }
-  if (hi <= lo) return lo;
-  while (hi - lo > p_.precision * lo) {
-    const double mid = 0.5 * (lo + hi);
-    (band_ok(mid) ? lo : hi) = mid;
-  }
-  return lo;
+    failed = hi > 0 ? hi : t_max;
+    if (hi <= lo) return lo;
+    while (hi - lo > p_.precision * lo) {
+      const double mid = 0.5 * (lo + hi);
+      (band_ok(mid, orphans) ? lo : hi) = mid;
+    }
+    return lo;
+  };
+  // On a sparse scan (a random sampling, spacing near ε) the halves of a thin slab are
+  // too few to face each other even on a vertical wall, which says nothing of a
+  // thicker slab, whose halves are denser: past the first failure, thicker slabs are
+  // probed, ×2 apart, and the first whose band holds is grown from — the far
+  // thickness, which the search tries first (a sloped wall's band only widens with the
+  // slab: there no thicker slab holds). Their bands may leave kFarOrphans of their
+  // points without a partner: by chance, a few points of a randomly sampled half-slab
+  // have none within the band however thick the slab (1 in 100 at 5 partners
+  // expected), and the judge decides anyway.
+  constexpr double kFarOrphans = 0.005;
+  auto probe_past = [&](double failed) {
+    for (double t = 2.0 * failed;; t *= 2.0) {
+      const double tt = std::min(t, t_max);
+      if (band_ok(tt, kFarOrphans)) return tt;
+      if (tt >= t_max) return -1.0;
+    }
+  };
+  if (t_far) *t_far = -1;
+  double failed = p_.min_layer;
+  double rough = p_.min_layer;
+  if (band_ok(p_.min_layer)) rough = grow(p_.min_layer, failed, 0.0);
+  if (failed >= t_max) return rough;
+  const double far_start = probe_past(failed);
+  if (far_start < 0) return rough;
+  double far_failed = 0;
+  const double far = far_start >= t_max ? t_max : grow(far_start, far_failed, kFarOrphans);
+  if (rough <= p_.min_layer && !band_ok(p_.min_layer)) return far;  // nothing thin holds
+  if (t_far) *t_far = far;
+  return rough;
 }
 
 bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
@@ -476,8 +507,11 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     c.ok = judge(c.contours, *region);
     apply_moves();
     if (trace_)
-      std::fprintf(stderr, "    %s t=%.4f loops=%zu -> %s (first reading misses %.4f)\n", name, c.t,
-                   c.contours.size(), c.ok ? "holds" : "fails", first_miss);
+      std::fprintf(stderr, "    %s t=%.4f loops=%zu -> %s, misses %.4f, part %.4f at (%.3f %.3f %.3f) (first reading misses %.4f)\n",
+                   name, c.t, c.contours.size(), c.ok ? "holds" : "fails", miss, c.part.all().worst,
+                   c.part.all().samples ? c.part.all().where.x() : cloud_.xyz(failed_at).x(),
+                   c.part.all().samples ? c.part.all().where.y() : cloud_.xyz(failed_at).y(),
+                   c.part.all().samples ? c.part.all().where.z() : cloud_.xyz(failed_at).z(), first_miss);
     if (c.ok) {
       walls = std::move(other_walls);
       caps = std::move(other_caps);
@@ -590,8 +624,10 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
   const double t_max = std::max(p_.min_layer, std::min(p_.max_layer, t_limit_));
   const double t_cap = std::max(p_.min_layer, std::min(t_max, remaining));
 
-  const double t_rough = rough_thickness(t_cap);
+  double t_far = -1;
+  const double t_rough = rough_thickness(t_cap, &t_far);
   out.rough_thickness = t_rough;
+  if (trace_) std::fprintf(stderr, "  layer zb=%.4f rough %.4f far %.4f last %.4f\n", z_, t_rough, t_far, last_thickness_);
   std::size_t evals = 0;
   // A candidate is a pure function of its top while this layer is sized (the stack below,
   // its pending points and `strict` stay put), and the steps below ask for the same top
@@ -629,7 +665,13 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
   const double t_first = std::min(t_cap, std::max(t_rough, last_thickness_));
   Candidate lo;
   double hi = -1;  // thinnest thickness known to fail; < 0: none
-  if (t_first > t_rough * (1.0 + p_.precision)) {
+  // A sparse scan's far thickness (rough_thickness) first, beside the start: where it
+  // holds, it is grown from.
+  if (t_far > t_first * (1.0 + p_.precision)) {
+    auto [far, first] = eval2(t_far, t_first);
+    if (far.ok) lo = std::move(far);
+  }
+  if (!lo.ok && t_first > t_rough * (1.0 + p_.precision)) {
     auto [first, rough] = eval2(t_first, t_rough);
     if (first.ok) {
       lo = std::move(first);
@@ -638,7 +680,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
       lo = std::move(rough);
       if (!lo.ok) hi = lo.t;
     }
-  } else {
+  } else if (!lo.ok) {
     lo = eval1(t_first);
     if (!lo.ok) hi = lo.t;
   }

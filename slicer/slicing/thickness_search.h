@@ -135,7 +135,9 @@ class ThicknessSearch {
   // The top (mm) a candidate of thickness t gets on z_ (snapped to the step, at least the
   // minimum), and whether it is the top layer.
   std::pair<double, bool> candidate_top(double t) const;
-  double rough_thickness(double t_max) const;
+  // The rough thickness (from the band-width conditions); *t_far (when not null): a
+  // thicker one whose band holds past a thinner one's failure (a sparse scan), or -1.
+  double rough_thickness(double t_max, double* t_far = nullptr) const;
   // Judge a candidate thickness for the layer on z_: const, so several run at once.
   // was_reading (ANSAS): where ANSAS's loops fail, read the slab's WAS loops too.
   Candidate evaluate(double t, bool strict, bool was_reading) const;

@@ -200,6 +200,69 @@ TEST(SliceCloud, BlockWithHoleAndStepFlatFacesHold) {
   EXPECT_LE(r.stack.size(), 8u);
 }
 
+// The block of issue 9 (bench/random_block.py), at 0.3 of its size: 12 × 9 × 6 mm, the
+// base z 0..2.4 over the whole footprint, the step z 2.4..6 over the back half (y 4.5..9),
+// a through-hole of radius 1.8 at (6, 2.25) through the base; every visible face sampled
+// uniformly at random, 60 points per mm², Gaussian noise σ 0.01 mm. Spacing near ε: thin
+// slabs' walls are a few scattered rows, and its sampling leaves gaps beside its edges
+// wider than ε.
+PointCloud random_block(std::uint64_t seed) {
+  struct Rect {
+    int axis;
+    double at, lo0, lo1, hi0, hi1;
+    bool hole;
+  };
+  const double R = 1.8, HX = 6, HY = 2.25;
+  const std::vector<Rect> rects{{2, 0, 0, 0, 12, 9, true},     {2, 2.4, 0, 0, 12, 4.5, true},
+                                {2, 6, 0, 4.5, 12, 9, false},  {1, 0, 0, 0, 12, 2.4, false},
+                                {1, 9, 0, 0, 12, 6, false},    {1, 4.5, 0, 2.4, 12, 6, false},
+                                {0, 0, 0, 0, 9, 2.4, false},   {0, 0, 4.5, 2.4, 9, 6, false},
+                                {0, 12, 0, 0, 9, 2.4, false},  {0, 12, 4.5, 2.4, 9, 6, false}};
+  test::Rng rng(seed);
+  std::vector<Eigen::Vector3d> v;
+  for (const Rect& r : rects) {
+    const int a0 = r.axis == 0 ? 1 : 0, a1 = r.axis == 2 ? 1 : 2;
+    const double area = (r.hi0 - r.lo0) * (r.hi1 - r.lo1) - (r.hole ? test::kPi * R * R : 0.0);
+    for (int i = 0; i < static_cast<int>(60 * area);) {
+      Eigen::Vector3d q;
+      q[r.axis] = r.at;
+      q[a0] = rng.range(r.lo0, r.hi0);
+      q[a1] = rng.range(r.lo1, r.hi1);
+      if (r.hole && std::hypot(q.x() - HX, q.y() - HY) < R) continue;
+      v.push_back(q);
+      ++i;
+    }
+  }
+  for (int i = 0; i < static_cast<int>(60 * 2 * test::kPi * R * 2.4); ++i) {
+    const double t = 2 * test::kPi * rng.uniform();
+    v.emplace_back(HX + R * std::cos(t), HY + R * std::sin(t), 2.4 * rng.uniform());
+  }
+  PointCloud c;
+  c.points.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    c.points.row(static_cast<Eigen::Index>(i)) =
+        (v[i] + 0.01 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal())).transpose();
+  return c;
+}
+
+TEST(SliceCloud, ARandomlySampledBlockIsAFewThickLayers) {
+  // The ideal stack is two layers (the base with its hole, the step): on a sparse,
+  // randomly sampled scan the search must find thick layers, where its thin slabs cannot
+  // hold (the walls of a slab thinner than a few spacings are specks) and its thick
+  // ones can. (It finds three here: the base's whole height misses by 1 µm at the foot
+  // of the hole's wall, 0.1013 mm, and a 0.14 mm layer goes under it; the full-size
+  // block of the bench is its two.)
+  const SliceResult r = slice_cloud(random_block(5), params(0.1, 0.05));
+  expect_sound(r, 0.1);
+  ASSERT_LE(r.stack.size(), 3u);
+  ASSERT_GE(r.stack.size(), 2u);
+  const std::size_t base = layer_at(r.stack, 1.2), step = layer_at(r.stack, 4.0);
+  ASSERT_LT(step, r.stack.size());
+  EXPECT_EQ(holes(r.stack.layers[base]), 1u);  // the hole stays open
+  EXPECT_EQ(r.stack.layers[step].contours.size(), 1u);
+  EXPECT_NEAR(r.stack.layers[base].z_top, 2.4, 0.1);  // the step's face is a cap
+}
+
 // Issue 9, open: on the scan-like cloud no thickness down to the minimum holds both
 // halves on many layers, so scan -> part fails there too (points beyond ε where those
 // layers are taken at the minimum). Disabled until it holds; run it with
