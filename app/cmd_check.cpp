@@ -65,7 +65,9 @@ int run_check(const CheckOptions& o) {
   sp.reach_mm = 0.5 * o.tol;
   sp.sample_mm = 0.25 * o.tol;
   const std::vector<double> stray = contour_stray(stack, pts, sp);
-  const ScanSurface scan(pts);
+  ScanSurfaceParams ssp;
+  ssp.settle = 0.5 * o.tol;  // as the search judges it
+  const ScanSurface scan(pts, ssp);
   const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
   const std::vector<double> outlier_dist = outlier_distances(stack, outlier_pts);
 

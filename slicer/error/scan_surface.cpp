@@ -377,22 +377,12 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.distance = std::numeric_limits<double>::infinity();
     return s;
   }
-  // One query serves the opening test (its 8 nearest) and the local model (mesh_k).
+  // The opening test's 8 nearest (the local model asks for its mesh_k nearest only
+  // where the nearest point's own plane does not measure).
   constexpr std::size_t kProbe = 8;
-  const std::size_t want = std::max(kProbe, std::max<std::size_t>(p_.mesh_k, 3));
-  std::size_t idx_buf[64];
-  double dd_buf[64];
-  std::vector<std::size_t> idx_heap;
-  std::vector<double> dd_heap;
-  std::size_t* idx = idx_buf;
-  double* dd = dd_buf;
-  if (want > 64) {
-    idx_heap.resize(want);
-    dd_heap.resize(want);
-    idx = idx_heap.data();
-    dd = dd_heap.data();
-  }
-  const std::size_t n_all = tree_.knn(q.data(), want, idx, dd);
+  std::size_t idx[kProbe];
+  double dd[kProbe];
+  const std::size_t n_all = tree_.knn(q.data(), kProbe, idx, dd);
   const std::size_t m = std::min(kProbe, n_all);
   const std::size_t i = idx[0];
   const double d2 = dd[0];
@@ -497,30 +487,84 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.signed_distance = l.along;
     return true;
   };
-  const std::size_t n = std::min(n_all, want);
-  const Local near = local(idx, dd, n);
+  // First the nearest point's own (cached) plane: where it is clean (see local's) and q
+  // projects near its middle, it measures — most queries, on a smooth surface.
+  if (pl.planar) {
+    const Eigen::Vector3d v = q - pl.centre;
+    const double along = pl.normal.dot(v);
+    bool clean = v.squaredNorm() - along * along <= 0.25 * pl.radius2;
+    const double agree = std::cos(p_.agree_angle);
+    for (std::size_t j = 1; j < m && clean; ++j) clean = std::fabs(plane(idx[j]).normal.dot(pl.normal)) >= agree;
+    if (clean) {
+      s.distance = std::fabs(along);
+      s.in_plane = true;
+      s.normal = pl.normal;
+      s.signed_distance = along;
+      return s;
+    }
+  }
+  const std::size_t want = std::min(std::max<std::size_t>(p_.mesh_k, 3), size());
+  std::vector<std::size_t> idx16(want);
+  std::vector<double> dd16(want);
+  const std::size_t n = tree_.knn(q.data(), want, idx16.data(), dd16.data());
+  const Local near = local(idx16.data(), dd16.data(), n);
   if (near.clean && near.centred) {
     measures(near);
     return s;
   }
   measures(near);
+  // Under `settle` an upper bound is enough, and the least below can only be less: the
+  // plane that measured, or the nearest point (a vertex of the triangulation).
+  if (s.in_plane && s.distance <= p_.settle) return s;
+  if (std::sqrt(d2) <= p_.settle) {
+    s = ScanSample{};
+    s.distance = std::sqrt(d2);
+    return s;
+  }
   // A plane that is planar but not clean may be tilted by a few points of another face
   // (next to an edge): the triangulation and the faces of an edge check it, and the
   // least stands.
+  // The wide look (4·boundary_k nearest), only where it is needed: q off the middle of
+  // a planar neighbourhood, or the faces of an edge.
   const std::size_t kw = std::min(4 * std::max(p_.k, p_.boundary_k), size());
-  std::vector<std::size_t> iw(kw);
-  std::vector<double> dw(kw);
-  const std::size_t nw = tree_.knn(q.data(), kw, iw.data(), dw.data());
-  const std::size_t nb = std::min(nw, std::max(p_.k, p_.boundary_k));
-  if (!s.in_plane && near.planar && !near.centred && nb > n) {
-    const Local wide = local(iw.data(), dw.data(), nb);
-    if (measures(wide) && wide.clean) return s;
+  std::vector<std::size_t> iw;
+  std::vector<double> dw;
+  std::size_t nw = 0;
+  auto wide_look = [&] {
+    if (!iw.empty()) return;
+    iw.resize(kw);
+    dw.resize(kw);
+    nw = tree_.knn(q.data(), kw, iw.data(), dw.data());
+  };
+  if (!s.in_plane && near.planar && !near.centred) {
+    wide_look();
+    const std::size_t nb = std::min(nw, std::max(p_.k, p_.boundary_k));
+    if (nb > n) {
+      const Local wide = local(iw.data(), dw.data(), nb);
+      if (measures(wide) && wide.clean) return s;
+    }
   }
   // The least of the triangulation and the faces of a sharp edge: each overestimates
   // where the other does not (the triangulation across a gap beside the edge, the faces
   // where few neighbourhoods are planar, at a corner). The least may be short inside an
-  // edge, where a triangle bridges a gap of the sampling (see the header).
-  const double other = std::min(mesh_distance(q, idx, dd, n, near.c, near.axes), faces_distance(q, iw.data(), dw.data(), nw));
+  // edge, where a triangle bridges a gap of the sampling (see the header). A
+  // triangulation's distance at or under `settle` is taken as it is (the faces could
+  // only lower it, and no judge asks).
+  double other = mesh_distance(q, idx16.data(), dd16.data(), n, near.c, near.axes);
+  // The faces only near an edge: one of the 8 nearest points' planes straddles it (not
+  // planar), or two of them turn by half a sharp edge's angle or more (on a smooth
+  // surface they turn by a few degrees, and the wide look would be wasted).
+  bool edge_near = false;
+  const double half_turn = std::cos(0.5 * p_.edge_angle);
+  for (std::size_t j = 0; j < m && !edge_near; ++j) {
+    const Plane& pj = plane(idx[j]);
+    edge_near = !pj.planar;
+    for (std::size_t k = 0; k < j && !edge_near; ++k) edge_near = std::fabs(plane(idx[k]).normal.dot(pj.normal)) < half_turn;
+  }
+  if (edge_near && !(other <= p_.settle)) {
+    wide_look();
+    other = std::min(other, faces_distance(q, iw.data(), dw.data(), nw));
+  }
   if (s.in_plane && s.distance <= other) return s;
   s = ScanSample{};
   s.distance = other;

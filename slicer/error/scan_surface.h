@@ -104,6 +104,11 @@ struct ScanSurfaceParams {
   double mesh_max_turn = 0.5235987755982988;  // rad (30°): a triangle this far off a vertex's face is left out
   double face_angle = 0.17453292519943295;  // rad (10°): planes of one face of an edge differ by less
   double edge_angle = 0.8726646259971648;   // rad (50°): faces this far apart make a sharp edge
+  // A distance at or under this (mm) may be an upper bound: where a plane that is not
+  // clean, the nearest point or the triangulation measures at or under it, the models
+  // that could only lower it are not asked. A judge that asks "within ε?" sets ε/2 (its
+  // figures under ε/2 are then bounds); 0: always the exact model.
+  double settle = 0.0;
 };
 
 struct ScanSample {

@@ -123,7 +123,9 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // leave the area of a scan sampled about as sparsely as ε full of holes.
   tp.contour.cap_close_cells = std::max(1, static_cast<int>(std::ceil(2.7 * res.spacing / tp.contour.cap_cell)));
   // Part → scan: every candidate's own surface is judged against the scanned surface.
-  const ScanSurface scan(res.build_points);
+  ScanSurfaceParams ssp;
+  ssp.settle = 0.5 * params.tol;  // the judge asks "within ε?"
+  const ScanSurface scan(res.build_points, ssp);
   tp.scan = &scan;
   tp.slope_shift = shift;
   tp.level = level;
