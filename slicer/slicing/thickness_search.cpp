@@ -124,9 +124,12 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
   pending.clear();
   // A point fails, or is deferred to the next layer when only a cap on this layer's top
   // plane could hold it.
-  auto check = [&](std::size_t i, std::vector<std::size_t>& local) {
+  // A point the layer below left to this one is not passed on again: it lies below this
+  // layer's bottom plane, and a cap two planes up that holds it would leave the layer
+  // below it the one that cannot (the backtrack re-sizes that layer instead).
+  auto check = [&](std::size_t i, std::vector<std::size_t>& local, bool from_below) {
     if (solid_.distance(cloud_.xyz(i), h, tol, &layer) <= tol) return true;
-    if (may_defer && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
+    if (may_defer && !from_below && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
       local.push_back(i);
       return true;
     }
@@ -146,7 +149,7 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
                       for (std::size_t j = b.begin(); j < b.end(); ++j) {
                         if (j > first_failure.load(std::memory_order_relaxed)) return;
                         const std::size_t i = j < n ? r.end - 1 - j : pending_[j - n];
-                        if (!check(i, local)) {
+                        if (!check(i, local, j >= n)) {
                           std::size_t seen = first_failure.load(std::memory_order_relaxed);
                           while (j < seen && !first_failure.compare_exchange_weak(seen, j, std::memory_order_relaxed)) {
                           }
