@@ -437,11 +437,19 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.unscanned = true;
     return s;
   }
-  // The local model: the least-squares plane of q's mesh_k nearest points where they are
-  // planar, clean and q lies among them (not past their side); where they are planar but
-  // q lies off their middle (a gap of the sampling beside it), the plane of its
-  // boundary_k nearest on the same terms; otherwise the least of their local
+  // The local model (see the header): the nearest point's cached plane, or the plane of
+  // q's mesh_k nearest, or of its boundary_k nearest (q in a gap beside the first), where
+  // planar, clean and q lies near its middle; otherwise the least of the local
   // triangulation, the faces of a sharp edge and a plane that was not clean.
+  // Clean: the nearest points' own planes agree with it (none straddles an edge, none is
+  // tilted away), so no other face has tilted it. (Planar or not: on a dense, noisy scan
+  // a small neighbourhood's variation is mostly noise, its normal still sound.)
+  const double agree = std::cos(p_.agree_angle);
+  auto agrees = [&](const Eigen::Vector3d& normal) {
+    for (std::size_t j = 0; j < m; ++j)
+      if (std::fabs(plane(idx[j]).normal.dot(normal)) < agree) return false;
+    return true;
+  };
   struct Local {
     Eigen::Vector3d c{0, 0, 0};
     Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // eigenvectors, ascending
@@ -467,15 +475,7 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     l.along = l.axes.col(0).dot(v);
     const double tangential2 = v.squaredNorm() - l.along * l.along;
     l.planar = n >= 3 && sum > 0 && ev(0) / sum <= p_.max_variation;
-    // Clean: the nearest points' own planes agree with it (none straddles an edge, none
-    // is tilted away), so no other face has tilted it. (Planar or not: on a dense, noisy
-    // scan a small neighbourhood's variation is mostly noise, its normal still sound.)
-    l.clean = l.planar;
-    const double agree = std::cos(p_.agree_angle);
-    for (std::size_t j = 0; j < m && l.clean; ++j) {
-      const Plane& pj = plane(idx[j]);
-      l.clean = std::fabs(pj.normal.dot(l.axes.col(0))) >= agree;
-    }
+    l.clean = l.planar && agrees(l.axes.col(0));
     l.centred = tangential2 <= 0.25 * d2s[n - 1];
     return l;
   };
@@ -487,15 +487,11 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     s.signed_distance = l.along;
     return true;
   };
-  // First the nearest point's own (cached) plane: where it is clean (see local's) and q
-  // projects near its middle, it measures — most queries, on a smooth surface.
+  // First the nearest point's own (cached) plane — most queries, on a smooth surface.
   if (pl.planar) {
     const Eigen::Vector3d v = q - pl.centre;
     const double along = pl.normal.dot(v);
-    bool clean = v.squaredNorm() - along * along <= 0.25 * pl.radius2;
-    const double agree = std::cos(p_.agree_angle);
-    for (std::size_t j = 1; j < m && clean; ++j) clean = std::fabs(plane(idx[j]).normal.dot(pl.normal)) >= agree;
-    if (clean) {
+    if (v.squaredNorm() - along * along <= 0.25 * pl.radius2 && agrees(pl.normal)) {
       s.distance = std::fabs(along);
       s.in_plane = true;
       s.normal = pl.normal;
@@ -508,11 +504,7 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   std::vector<double> dd16(want);
   const std::size_t n = tree_.knn(q.data(), want, idx16.data(), dd16.data());
   const Local near = local(idx16.data(), dd16.data(), n);
-  if (near.clean && near.centred) {
-    measures(near);
-    return s;
-  }
-  measures(near);
+  if (measures(near) && near.clean) return s;
   // Under `settle` an upper bound is enough, and the least below can only be less: the
   // plane that measured, or the nearest point (a vertex of the triangulation).
   if (s.in_plane && s.distance <= p_.settle) return s;
@@ -523,9 +515,8 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   }
   // A plane that is planar but not clean may be tilted by a few points of another face
   // (next to an edge): the triangulation and the faces of an edge check it, and the
-  // least stands.
-  // The wide look (4·boundary_k nearest), only where it is needed: q off the middle of
-  // a planar neighbourhood, or the faces of an edge.
+  // least stands. The wide look (4·boundary_k nearest) only where it is needed: q off the
+  // middle of a planar neighbourhood, or the faces of an edge.
   const std::size_t kw = std::min(4 * std::max(p_.k, p_.boundary_k), size());
   std::vector<std::size_t> iw;
   std::vector<double> dw;
