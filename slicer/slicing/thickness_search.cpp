@@ -99,14 +99,14 @@ double ThicknessSearch::rough_thickness(double t_max, double* t_far) const {
   };
   if (t_far) *t_far = -1;
   double failed = p_.min_layer;
-  double rough = p_.min_layer;
-  if (band_ok(p_.min_layer)) rough = grow(p_.min_layer, failed, 0.0);
+  const bool min_holds = band_ok(p_.min_layer);
+  const double rough = min_holds ? grow(p_.min_layer, failed, 0.0) : p_.min_layer;
   if (failed >= t_max) return rough;
   const double far_start = probe_past(failed);
   if (far_start < 0) return rough;
-  double far_failed = 0;
+  double far_failed = 0;  // (unused: nothing is probed past the far thickness)
   const double far = far_start >= t_max ? t_max : grow(far_start, far_failed, kFarOrphans);
-  if (rough <= p_.min_layer && !band_ok(p_.min_layer)) return far;  // nothing thin holds
+  if (!min_holds) return far;  // nothing thin holds: the far thickness is the rough one
   if (t_far) *t_far = far;
   return rough;
 }
@@ -509,12 +509,14 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     region = std::make_unique<RegionIndex>(c.contours);
     c.ok = judge(c.contours, *region);
     apply_moves();
-    if (trace_)
+    if (trace_) {
+      // Where it fails: the part's worst sample, or (scan -> part failed first) the point.
+      const SurfacePatchError pe = c.part.all();
+      const Eigen::Vector3d at = pe.samples ? pe.where : cloud_.xyz(failed_at);
       std::fprintf(stderr, "    %s t=%.4f loops=%zu -> %s, misses %.4f, part %.4f at (%.3f %.3f %.3f) (first reading misses %.4f)\n",
-                   name, c.t, c.contours.size(), c.ok ? "holds" : "fails", miss, c.part.all().worst,
-                   c.part.all().samples ? c.part.all().where.x() : cloud_.xyz(failed_at).x(),
-                   c.part.all().samples ? c.part.all().where.y() : cloud_.xyz(failed_at).y(),
-                   c.part.all().samples ? c.part.all().where.z() : cloud_.xyz(failed_at).z(), first_miss);
+                   name, c.t, c.contours.size(), c.ok ? "holds" : "fails", miss, pe.worst, at.x(), at.y(), at.z(),
+                   first_miss);
+    }
     if (c.ok) {
       walls = std::move(other_walls);
       caps = std::move(other_caps);
