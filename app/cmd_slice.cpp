@@ -126,9 +126,14 @@ int run_slice(const SliceOptions& o) {
   sp.reach_mm = 0.5 * o.tol;
   sp.sample_mm = 0.25 * o.tol;
   const std::vector<double> stray = contour_stray(stack, r.build_points, sp);
-  ScanSurfaceParams ssp;
-  ssp.settle = 0.5 * o.tol;  // as the search judges it
-  const ScanSurface scan(r.build_points, ssp);
+  // The search's own model of the scanned surface (as it judged; its planes fitted).
+  std::shared_ptr<const ScanSurface> own;
+  if (!r.scan) {
+    ScanSurfaceParams ssp;
+    ssp.settle = 0.5 * o.tol;  // as the search judges it
+    own = std::make_shared<const ScanSurface>(r.build_points, ssp);
+  }
+  const ScanSurface& scan = r.scan ? *r.scan : *own;
   const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
   const std::vector<double> outlier_dist = outlier_distances(stack, r.outlier_points);
   const double measure_s = seconds_since(t0);

@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "slicer/geometry/delaunay2.h"
 
@@ -33,12 +37,63 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+// The rows of `points` in Morton (z-) order of their cells on a 2^21 grid over the
+// bounding box; ties by row, so the order is a function of the input.
+std::vector<std::size_t> spatial_order(const CloudPoints& points) {
+  const std::size_t n = static_cast<std::size_t>(points.rows());
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  if (n == 0) return order;
+  const Eigen::RowVector3d lo = points.colwise().minCoeff(), hi = points.colwise().maxCoeff();
+  const double extent = std::max((hi - lo).maxCoeff(), 1e-12);
+  constexpr double kCells = 2097151.0;  // 2^21 - 1
+  auto spread = [](std::uint64_t x) {  // 21 bits -> every third of 63
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t key = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double f = (points(static_cast<Eigen::Index>(i), d) - lo(d)) / extent;
+      key |= spread(static_cast<std::uint64_t>(std::clamp(f, 0.0, 1.0) * kCells)) << d;
+    }
+    keyed[i] = {key, i};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+CloudPoints reordered(const CloudPoints& points, const std::vector<std::size_t>& order) {
+  CloudPoints out(points.rows(), 3);
+  for (std::size_t i = 0; i < order.size(); ++i)
+    out.row(static_cast<Eigen::Index>(i)) = points.row(static_cast<Eigen::Index>(order[i]));
+  return out;
+}
+
+std::vector<std::size_t> inverse(const std::vector<std::size_t>& order) {
+  std::vector<std::size_t> inv(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) inv[order[i]] = i;
+  return inv;
+}
+
 }  // namespace
 
 ScanSurface::ScanSurface(const CloudPoints& points, const ScanSurfaceParams& params)
-    : points_(points),
+    : ScanSurface(points, spatial_order(points), params) {}
+
+ScanSurface::ScanSurface(const CloudPoints& points, const std::vector<std::size_t>& order,
+                         const ScanSurfaceParams& params)
+    : points_(reordered(points, order)),
+      sorted_(inverse(order)),
       p_(params),
-      tree_(points),
+      tree_(points_),
       planes_(static_cast<std::size_t>(points.rows())),
       state_(std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(points.rows()))),
       edge_(std::make_unique<std::atomic<std::uint8_t>[]>(static_cast<std::size_t>(points.rows()))) {
@@ -53,10 +108,25 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   // larger neighbourhood (knn returns them nearest first).
   const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
   const std::size_t k = std::min(p_.k, kb);
-  std::vector<std::size_t> idx(kb);
-  std::vector<double> d2(kb);
+  // (On the stack for the usual sizes: a fit is a few microseconds, and it runs for
+  // nearly every point.)
+  constexpr std::size_t kLocal = 64;
+  std::size_t idx_local[kLocal];
+  double d2_local[kLocal], angle_local[kLocal];
+  std::vector<std::size_t> idx_heap;
+  std::vector<double> d2_heap, angle_heap;
+  std::size_t* idx = idx_local;
+  double *d2 = d2_local, *angle = angle_local;
+  if (kb > kLocal) {
+    idx_heap.resize(kb);
+    d2_heap.resize(kb);
+    angle_heap.resize(kb);
+    idx = idx_heap.data();
+    d2 = d2_heap.data();
+    angle = angle_heap.data();
+  }
   const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
-  const std::size_t nb = tree_.knn(q.data(), kb, idx.data(), d2.data());
+  const std::size_t nb = tree_.knn(q.data(), kb, idx, d2);
   const std::size_t n = std::min(k, nb);
   if (n < 3) return pl;
   auto at = [&](std::size_t j) -> Eigen::Vector3d {
@@ -82,25 +152,24 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   // of 90° among 15 neighbours is common inside a surface, about one point in four;
   // among 31 neighbours a gap of 120° is rare, about one in a thousand.)
   const Eigen::Vector3d u = es.eigenvectors().col(2), v = es.eigenvectors().col(1);
-  std::vector<double> angles;
-  angles.reserve(nb);
+  std::size_t na = 0;
   Eigen::Vector3d cb = Eigen::Vector3d::Zero();
   for (std::size_t j = 0; j < nb; ++j) {
     cb += at(j);
     if (idx[j] == i) continue;
     const Eigen::Vector3d d = at(j) - q;
     if (d.squaredNorm() == 0) continue;
-    angles.push_back(std::atan2(d.dot(v), d.dot(u)));
+    angle[na++] = std::atan2(d.dot(v), d.dot(u));
   }
   cb /= static_cast<double>(nb);
-  if (angles.size() >= 2) {
-    std::sort(angles.begin(), angles.end());
-    double gap = angles.front() + 2.0 * M_PI - angles.back();
-    double mid = angles.back() + 0.5 * gap;  // the gap's bisector
-    for (std::size_t j = 1; j < angles.size(); ++j)
-      if (angles[j] - angles[j - 1] > gap) {
-        gap = angles[j] - angles[j - 1];
-        mid = angles[j - 1] + 0.5 * gap;
+  if (na >= 2) {
+    std::sort(angle, angle + na);
+    double gap = angle[0] + 2.0 * M_PI - angle[na - 1];
+    double mid = angle[na - 1] + 0.5 * gap;  // the gap's bisector
+    for (std::size_t j = 1; j < na; ++j)
+      if (angle[j] - angle[j - 1] > gap) {
+        gap = angle[j] - angle[j - 1];
+        mid = angle[j - 1] + 0.5 * gap;
       }
     pl.boundary = gap > p_.boundary_gap;
     pl.gap = std::cos(mid) * u + std::sin(mid) * v;
@@ -150,7 +219,13 @@ const ScanSurface::Plane& ScanSurface::plane(std::size_t i) const {
   return planes_[i];
 }
 
-bool ScanSurface::on_edge(std::size_t i) const {
+void ScanSurface::fit_all() const {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), 4096), [&](const tbb::blocked_range<std::size_t>& b) {
+    for (std::size_t i = b.begin(); i < b.end(); ++i) plane(i);
+  });
+}
+
+bool ScanSurface::edge_of(std::size_t i) const {
   std::atomic<std::uint8_t>& e = edge_[i];
   const std::uint8_t known = e.load(std::memory_order_acquire);
   if (known != 0) return known == 2;
@@ -414,13 +489,13 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   auto opens = [&](std::size_t j_point, double d2j, const Plane& pj) {
     return past(j_point, pj, kStrict) || (d2j > pj.radius2 && past(j_point, pj, kLenient));
   };
-  bool open = opens(i, d2, pl) || (past(i, pl, kLenient) && on_edge(i));
+  bool open = opens(i, d2, pl) || (past(i, pl, kLenient) && edge_of(i));
   bool any_flagged = pl.boundary;
   int flagged = 0;
   for (std::size_t j = 1; j < m && !open; ++j) {
     const Plane& pj = plane(idx[j]);
     any_flagged = any_flagged || pj.boundary;
-    open = (opens(idx[j], dd[j], pj) && ++flagged >= 2) || (past(idx[j], pj, kLenient) && on_edge(idx[j]));
+    open = (opens(idx[j], dd[j], pj) && ++flagged >= 2) || (past(idx[j], pj, kLenient) && edge_of(idx[j]));
   }
   if (!open && (any_flagged || d2 > pl.radius2)) {
     // The wider look (boundary_k nearest): only near flagged points, or far from the data.
@@ -430,7 +505,7 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     const std::size_t nb = tree_.knn(q.data(), kb, ib.data(), db.data());
     for (std::size_t j = m; j < nb && !open; ++j) {
       const Plane& pj = plane(ib[j]);
-      open = (past(ib[j], pj, kStrict) && ++flagged >= 2) || (past(ib[j], pj, kLenient) && on_edge(ib[j]));
+      open = (past(ib[j], pj, kStrict) && ++flagged >= 2) || (past(ib[j], pj, kLenient) && edge_of(ib[j]));
     }
   }
   if (open) {
@@ -500,10 +575,21 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     }
   }
   const std::size_t want = std::min(std::max<std::size_t>(p_.mesh_k, 3), size());
-  std::vector<std::size_t> idx16(want);
-  std::vector<double> dd16(want);
-  const std::size_t n = tree_.knn(q.data(), want, idx16.data(), dd16.data());
-  const Local near = local(idx16.data(), dd16.data(), n);
+  constexpr std::size_t kLocal = 64;  // on the stack for the usual mesh_k
+  std::size_t idx16_local[kLocal];
+  double dd16_local[kLocal];
+  std::vector<std::size_t> idx16_heap;
+  std::vector<double> dd16_heap;
+  std::size_t* idx16 = idx16_local;
+  double* dd16 = dd16_local;
+  if (want > kLocal) {
+    idx16_heap.resize(want);
+    dd16_heap.resize(want);
+    idx16 = idx16_heap.data();
+    dd16 = dd16_heap.data();
+  }
+  const std::size_t n = tree_.knn(q.data(), want, idx16, dd16);
+  const Local near = local(idx16, dd16, n);
   if (measures(near) && near.clean) return s;
   // Under `settle` an upper bound is enough, and the least below can only be less: the
   // plane that measured, or the nearest point (a vertex of the triangulation).
@@ -541,7 +627,7 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
   // edge, where a triangle bridges a gap of the sampling (see the header). A
   // triangulation's distance at or under `settle` is taken as it is (the faces could
   // only lower it, and no judge asks).
-  double other = mesh_distance(q, idx16.data(), dd16.data(), n, near.c, near.axes);
+  double other = mesh_distance(q, idx16, dd16, n, near.c, near.axes);
   // The faces only near an edge: one of the 8 nearest points' planes straddles it (not
   // planar), or two of them turn by half a sharp edge's angle or more (on a smooth
   // surface they turn by a few degrees, and the wide look would be wasted).

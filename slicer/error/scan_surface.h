@@ -74,9 +74,12 @@
 // nothing measured says where. A surface facing an interior point (a filled hole, a
 // missing half) is an error as usual.
 //
-// Planes are fitted lazily, on the first query that needs them, and cached; queries
-// are thread-safe and deterministic (the cached value does not depend on which thread
-// fitted it). The cloud must outlive the ScanSurface and must not change.
+// Planes are fitted lazily, on the first query that needs them, and cached (or all at
+// once, in parallel: fit_all()); queries are thread-safe and deterministic (the cached
+// value does not depend on which thread fitted it). The ScanSurface keeps its own copy
+// of the cloud, in spatial order (Morton order of the points: neighbours in space are
+// neighbours in memory, which is most of a kd-tree query's cost on a large cloud);
+// indices in its interface are rows of the cloud it was given.
 #pragma once
 
 #include <Eigen/Core>
@@ -85,7 +88,7 @@
 #include <memory>
 #include <vector>
 
-#include "slicer/cloud/cloud_kdtree.h"
+#include "slicer/cloud/compact_kdtree.h"
 #include "slicer/cloud/point_cloud.h"
 
 namespace cloudrp {
@@ -131,6 +134,12 @@ class ScanSurface {
   ScanSurface& operator=(const ScanSurface&) = delete;
 
   std::size_t size() const { return static_cast<std::size_t>(points_.rows()); }
+  const ScanSurfaceParams& params() const { return p_; }
+
+  // Fit every point's plane now, in parallel and in spatial order: for a caller that
+  // will query all over the cloud (the slicer's judge touches nearly every point's
+  // plane), a third of the cost of fitting them one query at a time. Optional.
+  void fit_all() const;
 
   // Distance (mm) from q to the scanned surface (see the model above); +inf for an
   // empty cloud.
@@ -141,16 +150,16 @@ class ScanSurface {
   Eigen::Vector3d nearest(const Eigen::Vector3d& q) const;
   // Whether cloud point i lies on the scan's boundary (see above), and the unit
   // direction toward the opening in its tangent plane (zero when it does not).
-  bool on_boundary(std::size_t i) const { return plane(i).boundary; }
+  bool on_boundary(std::size_t i) const { return plane(sorted_[i]).boundary; }
   // Whether cloud point i is on the boundary, so are edge_neighbours of its boundary_k
   // nearest, and no point but a boundary point lies past it (toward its opening by more
   // than a quarter of the radius of its 4·boundary_k nearest, or that far off its
   // tangent plane): a row of boundary points that ends the scan. Not a chance gap in a
   // randomly sampled surface (those are isolated), not a fold (where a leg meets a body
   // the other face is there, and the centroid test may flag the fold).
-  bool on_edge(std::size_t i) const;
+  bool on_edge(std::size_t i) const { return edge_of(sorted_[i]); }
   Eigen::Vector3d opening_direction(std::size_t i) const {
-    const Plane& p = plane(i);
+    const Plane& p = plane(sorted_[i]);
     return p.boundary ? p.gap : Eigen::Vector3d::Zero();
   }
 
@@ -171,11 +180,15 @@ class ScanSurface {
   // Distance from q to the faces of a sharp edge or corner among its n nearest points
   // idx (squared distances d2, nearest first; see above); +inf where there is none.
   double faces_distance(const Eigen::Vector3d& q, const std::size_t* idx, const double* d2, std::size_t n) const;
+  ScanSurface(const CloudPoints& points, const std::vector<std::size_t>& order, const ScanSurfaceParams& params);
+  // Below, point indices are rows of points_ (the spatially ordered copy).
   const Plane& plane(std::size_t i) const;
+  bool edge_of(std::size_t i) const;
 
-  const CloudPoints& points_;
+  CloudPoints points_;               // the cloud, in spatial order (the tree points here)
+  std::vector<std::size_t> sorted_;  // row of the given cloud -> row of points_
   ScanSurfaceParams p_;
-  CloudKdTree tree_;
+  CompactKdTree tree_;
   mutable std::vector<Plane> planes_;
   mutable std::unique_ptr<std::atomic<std::uint8_t>[]> state_;  // 0 none, 1 fitting, 2 done
   mutable std::unique_ptr<std::atomic<std::uint8_t>[]> edge_;   // 0 unknown, 1 no, 2 yes

@@ -125,7 +125,10 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // Part → scan: every candidate's own surface is judged against the scanned surface.
   ScanSurfaceParams ssp;
   ssp.settle = 0.5 * params.tol;  // the judge asks "within ε?"
-  const ScanSurface scan(res.build_points, ssp);
+  res.scan = std::make_shared<const ScanSurface>(res.build_points, ssp);
+  const ScanSurface& scan = *res.scan;
+  // The judge touches nearly every point's plane: fitted all at once, in spatial order.
+  scan.fit_all();
   tp.scan = &scan;
   tp.slope_shift = shift;
   tp.level = level;

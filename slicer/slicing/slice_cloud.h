@@ -17,11 +17,13 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "slicer/cloud/outliers.h"
 #include "slicer/cloud/point_cloud.h"
+#include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
 #include "slicer/layers/layer_stack.h"
 #include "slicer/slicing/build_frame.h"
@@ -74,6 +76,10 @@ struct SliceResult {
   std::vector<std::size_t> ansas_fallback_layers;  // --method ansas: layers with WAS's walls
   double spacing = 0.0;                    // estimated point spacing, mm
   double flat_nz = 0.0;                    // the |n_z| above which surfaces were left to caps
+  // The judge's model of the scanned surface (of build_points, ε/2 settle; its planes
+  // fitted): measure the stack against it rather than build another (it holds its own
+  // copy of the points).
+  std::shared_ptr<const ScanSurface> scan;
 };
 
 // Throws std::invalid_argument for unusable parameters (tol <= 0, min > max, ...).

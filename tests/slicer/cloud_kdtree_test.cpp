@@ -1,4 +1,5 @@
 #include "slicer/cloud/cloud_kdtree.h"
+#include "slicer/cloud/compact_kdtree.h"
 
 #include <gtest/gtest.h>
 
@@ -45,6 +46,50 @@ TEST(CloudKdTree, KnnAndRadiusMatchBruteForce) {
   }
 }
 
+// The float tree finds the same neighbours (its coordinates are centred, so float's
+// rounding is ~1e-5 mm on this 100 mm cloud, far under the spacing) and reports their
+// exact double distances, nearest first — also far from the origin, where float
+// coordinates would not have told neighbours apart.
+TEST(CompactKdTree, KnnMatchesBruteForceAndGivesExactDistances) {
+  for (const double offset : {0.0, 1.0e6}) {
+    CloudPoints p = random_cloud(3000);
+    p.array() += offset;
+    const CompactKdTree tree(p);
+    std::mt19937_64 rng(10);
+    for (int q = 0; q < 100; ++q) {
+      const double query[3] = {offset + static_cast<double>(rng() % 100000) / 1000.0,
+                               offset + static_cast<double>(rng() % 100000) / 1000.0,
+                               offset + static_cast<double>(rng() % 100000) / 1000.0};
+      const Eigen::RowVector3d qv(query[0], query[1], query[2]);
+      std::vector<double> all(static_cast<std::size_t>(p.rows()));
+      for (Eigen::Index i = 0; i < p.rows(); ++i) all[static_cast<std::size_t>(i)] = (p.row(i) - qv).squaredNorm();
+      std::vector<double> sorted = all;
+      std::sort(sorted.begin(), sorted.end());
+      for (const std::size_t k : {std::size_t{1}, std::size_t{8}, std::size_t{200}}) {
+        std::vector<std::size_t> idx(k);
+        std::vector<double> d2(k);
+        ASSERT_EQ(tree.knn(query, k, idx.data(), d2.data()), k);
+        for (std::size_t j = 0; j < k; ++j) {
+          EXPECT_NEAR(d2[j], sorted[j], 1e-9 * (1.0 + sorted[j]));
+          EXPECT_EQ(all[idx[j]], d2[j]);
+          if (j > 0) {
+            EXPECT_LE(d2[j - 1], d2[j]);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(CompactKdTree, AnEmptyCloudHasNoNeighbours) {
+  const CloudPoints p(0, 3);
+  const CompactKdTree tree(p);
+  const double q[3] = {0, 0, 0};
+  std::size_t idx[2];
+  double d2[2];
+  EXPECT_EQ(tree.knn(q, 2, idx, d2), 0u);
+}
+
 TEST(CloudKdTree, AMovedTreeStillAnswers) {
   const CloudPoints p = random_cloud(100);
   CloudKdTree a(p);
@@ -78,9 +123,9 @@ TEST(CloudKdTree, EmptyCloud) {
   const CloudPoints p(0, 3);
   const CloudKdTree tree(p);
   const double q[3] = {0, 0, 0};
-  std::size_t idx;
-  double d2;
-  EXPECT_EQ(tree.knn(q, 1, &idx, &d2), 0u);
+  std::size_t idx[2];
+  double d2[2];
+  EXPECT_EQ(tree.knn(q, 2, idx, d2), 0u);
   EXPECT_TRUE(tree.within(q, 1.0).empty());
 }
 
