@@ -94,7 +94,8 @@ Loop make_loop(const Path& p) {
 
 // A wall cell [s0, s1] × [z0, z1] of one loop. Euclidean distance <= arc length, so every
 // point of the cell lies within half its diagonal of the centre.
-void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, const ScanSurface& scan,
+// rim: bit 0 when the cell's bottom is the slab's bottom edge, bit 1 its top.
+void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, int rim, const ScanSurface& scan,
                const Resolved& r, std::atomic<bool>& stop, SurfacePatchError& e) {
   if (r.stop && stop.load(std::memory_order_relaxed)) return;
   const double ds = s1 - s0, dz = z1 - z0;
@@ -109,34 +110,67 @@ void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, con
     return;
   }
   if (d + radius <= r.refine_above || finest) {
-    record(e, d, q, ds * dz, r);
-    if (d > r.tol) stop.store(true, std::memory_order_relaxed);
+    // A finest cell on the slab's top or bottom edge is also sampled on the edge itself:
+    // the rim is where a sloping wall lies farthest from the surface, and where the cap
+    // beside it begins (a rim beyond ε is beyond ε whatever the next layer does).
+    double worst = d;
+    Eigen::Vector3d at = q;
+    if (finest && (rim & 1)) {
+      const Eigen::Vector3d qe(c2.x(), c2.y(), z0);
+      const ScanSample se = scan.sample(qe);
+      if (!se.unscanned && se.distance > worst) {
+        worst = se.distance;
+        at = qe;
+      }
+    }
+    if (finest && (rim & 2)) {
+      const Eigen::Vector3d qe(c2.x(), c2.y(), z1);
+      const ScanSample se = scan.sample(qe);
+      if (!se.unscanned && se.distance > worst) {
+        worst = se.distance;
+        at = qe;
+      }
+    }
+    record(e, worst, at, ds * dz, r);
+    if (worst > r.tol) stop.store(true, std::memory_order_relaxed);
     return;
   }
   const bool split_s = ds > r.finest * (1.0 + 1e-9), split_z = dz > r.finest * (1.0 + 1e-9);
   const double sm = 0.5 * (s0 + s1), zm = 0.5 * (z0 + z1);
+  const int lower = rim & 1, upper = rim & 2;
   if (split_s && split_z) {
-    wall_cell(loop, s0, sm, z0, zm, scan, r, stop, e);
-    wall_cell(loop, sm, s1, z0, zm, scan, r, stop, e);
-    wall_cell(loop, s0, sm, zm, z1, scan, r, stop, e);
-    wall_cell(loop, sm, s1, zm, z1, scan, r, stop, e);
+    wall_cell(loop, s0, sm, z0, zm, lower, scan, r, stop, e);
+    wall_cell(loop, sm, s1, z0, zm, lower, scan, r, stop, e);
+    wall_cell(loop, s0, sm, zm, z1, upper, scan, r, stop, e);
+    wall_cell(loop, sm, s1, zm, z1, upper, scan, r, stop, e);
   } else if (split_s) {
-    wall_cell(loop, s0, sm, z0, z1, scan, r, stop, e);
-    wall_cell(loop, sm, s1, z0, z1, scan, r, stop, e);
+    wall_cell(loop, s0, sm, z0, z1, rim, scan, r, stop, e);
+    wall_cell(loop, sm, s1, z0, z1, rim, scan, r, stop, e);
   } else {
-    wall_cell(loop, s0, s1, z0, zm, scan, r, stop, e);
-    wall_cell(loop, s0, s1, zm, z1, scan, r, stop, e);
+    wall_cell(loop, s0, s1, z0, zm, lower, scan, r, stop, e);
+    wall_cell(loop, s0, s1, zm, z1, upper, scan, r, stop, e);
   }
 }
 
-// A cap cell: the square of side h centred on c.
-void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double z,
+// A cap cell: the square of side h centred on c. `start`: the start cell's side.
+void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double start, double z,
               const ScanSurface& scan, const Resolved& r, std::atomic<bool>& stop,
               SurfacePatchError& e) {
   if (r.stop && stop.load(std::memory_order_relaxed)) return;
   const double radius = h * std::sqrt(0.5);
   const bool inside = cap.contains(c);
   if (!inside && cap.boundary_distance(c, radius) == RegionIndex::kInf) return;  // off the cap
+  const double k = 0.25 * h;
+  auto split = [&] {
+    for (int i = 0; i < 4; ++i)
+      cap_cell(cap, c + Eigen::Vector2d((i & 1) ? k : -k, (i & 2) ? k : -k), 0.5 * h, start, z, scan, r, stop, e);
+  };
+  // Wider than a start cell (the coarse cells that find the cap in its bounding box):
+  // no bound could hold, so no sample is taken; the start cells below decide.
+  if (h > start + 1e-12) {
+    split();
+    return;
+  }
   const Eigen::Vector3d q(c.x(), c.y(), z);
   const bool finest = h <= r.finest * (1.0 + 1e-9);
   if (finest && !inside) return;  // the part in the cap lies at its rim: measured on the wall
@@ -153,9 +187,7 @@ void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double
     }
     return;
   }
-  const double k = 0.25 * h;
-  for (int i = 0; i < 4; ++i)
-    cap_cell(cap, c + Eigen::Vector2d((i & 1) ? k : -k, (i & 2) ? k : -k), 0.5 * h, z, scan, r, stop, e);
+  split();
 }
 
 // Merge per-task results in task order: deterministic whatever the scheduling.
@@ -223,7 +255,8 @@ SurfacePatchError wall_error(const Paths& region, double z_bottom, double z_top,
                         for (std::size_t j = 0; j < nz && !(r.stop && stop.load()); ++j) {
                           const double z0 = z_bottom + (z_top - z_bottom) * static_cast<double>(j) / static_cast<double>(nz);
                           const double z1 = z_bottom + (z_top - z_bottom) * static_cast<double>(j + 1) / static_cast<double>(nz);
-                          wall_cell(loops[tasks[i].loop], tasks[i].s0, tasks[i].s1, z0, z1, scan, r, stop, parts[i]);
+                          const int rim = (j == 0 ? 1 : 0) | (j + 1 == nz ? 2 : 0);
+                          wall_cell(loops[tasks[i].loop], tasks[i].s0, tasks[i].s1, z0, z1, rim, scan, r, stop, parts[i]);
                         }
                         if (stop.load()) first.failed(i);
                       }
@@ -244,18 +277,21 @@ SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-  const double h = start_cell(r);
-  const std::size_t nx = static_cast<std::size_t>(std::ceil((hi.x() - lo.x()) / h)) + 1;
-  const std::size_t ny = static_cast<std::size_t>(std::ceil((hi.y() - lo.y()) / h)) + 1;
+  // Start cells of side h on a grid from lo, found from coarse cells of 8h on the same
+  // grid: a cap is mostly a thin ring in a wide bounding box, and a coarse cell off it
+  // costs one test, not 64.
+  const double h = start_cell(r), coarse = 8.0 * h;
+  const std::size_t nx = static_cast<std::size_t>(std::ceil((hi.x() - lo.x() + h) / coarse));
+  const std::size_t ny = static_cast<std::size_t>(std::ceil((hi.y() - lo.y() + h) / coarse));
   std::vector<SurfacePatchError> parts(ny);
   FirstFailure first;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny, 4), [&](const tbb::blocked_range<std::size_t>& b) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny, 1), [&](const tbb::blocked_range<std::size_t>& b) {
     for (std::size_t j = b.begin(); j < b.end(); ++j) {
       if (r.stop && first.skip(j)) return;
       std::atomic<bool> stop{false};  // this row's own
       for (std::size_t i = 0; i < nx && !(r.stop && stop.load()); ++i)
-        cap_cell(index, lo + Eigen::Vector2d((static_cast<double>(i) + 0.5) * h, (static_cast<double>(j) + 0.5) * h), h, z,
-                 scan, r, stop, parts[j]);
+        cap_cell(index, lo + Eigen::Vector2d((static_cast<double>(i) + 0.5) * coarse, (static_cast<double>(j) + 0.5) * coarse),
+                 coarse, h, z, scan, r, stop, parts[j]);
       if (stop.load()) first.failed(j);
     }
   });

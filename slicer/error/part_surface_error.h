@@ -14,8 +14,11 @@
 // exceeds `refine_above` is split until its cells are `finest` wide, where the sample
 // itself decides. So where the surface can be beyond ε it is sampled at `finest` (ε/4 by
 // default, as an inspector's sampling), and everywhere else it is certified within
-// `refine_above` (≤ ε) by the bound. Cap cells are sampled at their centres inside the
-// cap region; the rim of a cap is the end of a wall and is measured there. Surface that
+// `refine_above` (≤ ε) by the bound. A finest wall cell on the slab's top or bottom
+// edge is sampled on that edge too: a sloping wall lies farthest from the surface at its
+// rim. Cap cells are sampled at their centres inside the cap region (found from coarse
+// cells of 8 start cells, which are not sampled); the rim of a cap is the end of a wall
+// and is measured there. Surface that
 // faces an opening of the scan (scan_surface.h: beyond a boundary point's neighbourhood)
 // has nothing to be compared with: it is counted apart (area_unscanned) and reported, not
 // judged. Approximate:

@@ -212,6 +212,33 @@ TEST(PartSurfaceError, AgreesWithBruteForce) {
   }
 }
 
+// A sloping wall is farthest from the surface at its rim, and the rim is surface too
+// (the cap beside it starts there). A cone r(z) = 5 − z (45°) and a wall of radius
+// 3.9626 over z 1–1.2: its top rim lies 0.115 mm from the cone (> ε), its finest cells'
+// centres (sampled here at cells of ε, 0.05 mm below the rim) at most 0.08 mm. The
+// measure finds the rim.
+TEST(PartSurfaceError, ASlopingWallIsMeasuredAtItsRim) {
+  std::vector<Eigen::Vector3d> v;
+  for (double z = 0; z <= 2.0 + 1e-9; z += 0.04) {
+    const double r = 5.0 - z;
+    const int na = static_cast<int>(std::ceil(2 * kPi * r / 0.04));
+    for (int i = 0; i < na; ++i) add(v, r * std::cos(2 * kPi * i / na), r * std::sin(2 * kPi * i / na), z);
+  }
+  const ScanSurface scan(to_cloud(v));
+  const double rw = 3.8 + 0.115 * std::sqrt(2.0);
+  PartSurfaceParams p;
+  p.tol = kEps;
+  p.finest = kEps;
+  p.refine_above = kEps;
+  const SurfacePatchError e = wall_error({circle_path(0, 0, rw, 2048)}, 1.0, 1.2, scan, p);
+  EXPECT_NEAR(e.worst, 0.115, 0.005);
+  EXPECT_NEAR(e.where.z(), 1.2, 1e-9);
+  EXPECT_GT(e.area_over, 0.0);
+  // Its bottom rim lies inside the cone, 0.026 mm off: within ε.
+  const SurfacePatchError low = wall_error({circle_path(0, 0, rw, 2048)}, 1.0, 1.1, scan, p);
+  EXPECT_LT(low.worst, kEps);
+}
+
 TEST(PartSurfaceError, OpeningsOfTheScanAreCountedApart) {
   // A tall cylinder scanned without its top: the part's top cap faces no data (its
   // nearest scanned points are the open rim's). (Were the far side of the part nearer
