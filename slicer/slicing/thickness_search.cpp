@@ -731,10 +731,16 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
     }
   }
   if (lo.ok && hi < 0) {
-    // Grow: two steps at a time.
-    auto next = [&](double t) { return std::min(t_max, std::max(t * p_.grow, t + p_.min_layer)); };
+    // Grow: two steps at a time. The first pair stays near the start (×1.15, ×1.4): the
+    // start is the last layer's thickness or the rough one, and a layer is most often
+    // within a few tens of percent of it (on the cow, 14 layers in 15), so the bracket
+    // is narrow from the first round; past it, ×grow.
+    auto next = [&](double t, double f) { return std::min(t_max, std::max(t * f, t + p_.min_layer)); };
+    bool near_start = true;
     while (!lo.top && lo.t < t_max - 1e-12) {
-      const double ta = next(lo.t), tb = next(ta);
+      const double ta = next(lo.t, near_start ? 1.15 : p_.grow);
+      const double tb = near_start ? next(lo.t, 1.4) : next(ta, p_.grow);
+      near_start = false;
       auto [a, b] = eval2(ta, tb);
       if (!a.ok) {
         hi = a.t;
