@@ -443,6 +443,17 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     // surface's planes (wall_centring.h) and the candidate is judged again; if a wall still
     // fails, the unmoved region is moved as a whole the way the failure asks, by ε/4 then
     // ε/2.
+    // The unmoved walls' judgement, restored where no move holds (judge() is a pure
+    // function of the walls: judging them again would only repeat it).
+    struct Judgement {
+      LayerSurfaceError part;
+      std::vector<std::size_t> pending;
+      int direction = 0;
+      double miss = 0;
+      std::size_t failed_at = 0;
+    };
+    Judgement first;
+    if (!c.ok) first = Judgement{c.part, c.pending, direction, miss, failed_at};
     if (!c.ok && p_.scan && !c.contours.empty() && miss <= 1.5 * p_.tol) {
       WallCentringParams wp;
       wp.max_move = 0.5 * p_.tol;
@@ -478,6 +489,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     if (!c.ok && direction != 0 && !c.contours.empty()) {
       const double sign = direction;
       const Paths unmoved = c.contours;
+
       for (const double f : {0.25, 0.5}) {
         Paths moved = offset_region(unmoved, sign * f * p_.tol);
         if (p_.sliver_width > 0) moved = drop_slivers(moved, p_.sliver_width);
@@ -490,7 +502,13 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
         }
         if (direction != sign) break;  // overshot: the other half now fails the other way
       }
-      if (!c.ok) c.ok = judge(c.contours, *region);  // the figures of the unmoved walls
+      if (!c.ok) {  // the figures of the unmoved walls
+        c.part = std::move(first.part);
+        c.pending = std::move(first.pending);
+        direction = first.direction;
+        miss = first.miss;
+        failed_at = first.failed_at;
+      }
     }
   };
   apply_moves();
