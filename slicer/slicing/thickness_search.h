@@ -18,7 +18,7 @@
 //     judged again; if a wall still fails, the unmoved walls are moved as a whole toward
 //     the surface (ε/4, ε/2) and judged again.
 //     Starting from the rough thickness (or the last layer's, if thicker), grow while
-//     the layer holds (when even the minimum fails, thicker slabs are probed ×4 apart,
+//     the layer holds (×1.15 and ×1.4 first, then ×grow; when even the minimum fails, thicker slabs are probed ×4 apart,
 //     up to 4 rough thicknesses or 4ε: thinner is not always easier for the part's own
 //     surface), then narrow the bracket between the thickest that held and the thinnest
 //     that failed to `precision`. Candidates are judged two at
