@@ -332,51 +332,57 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // accounts for most of its points stands.
   const double w0 = p_.contour_window;
   const double cover_reach = 2.0 * std::max(p_.tol, p_.contour.sort_radius);
-  // The best attempt so far, kept only while none has held (the first usually does).
-  double best_cover = -1.0;
-  HalfSlabs best_slab;
-  Paths best_walls;
-  bool best_fallback = false;
-  double best_below = 0.0, best_above = 0.0;
-  bool held = false;
+  // The attempts, in order, with the contour method `method`: the first whose walls
+  // account for enough of their points stands, else the one that accounts for most.
+  // Sets the slab read, its walls, whether ANSAS fell back to WAS's loops, and the
+  // window (hp's reach).
   const bool has_level = !p_.level.empty();
-  for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
-                          Attempt{1, 1, true}, Attempt{4, 1, true}}) {
-    if (a.level && !has_level) break;
-    const double widen = std::max(0.0, 0.5 * (a.window * w0 - c.t));
-    hp.reach_below = std::min(widen, z_ - z_platform_);
-    hp.reach_above = c.top ? 0.0 : widen;
-    hp.flat = a.level ? p_.level : std::span<const std::uint8_t>(flat_);
-    if (a.radius == 1)  // a larger radius walks the last window again
-      slab = analyse_half_slabs(cloud_, z_, zt, c.top, hp);
-    LayerContourParams cp = p_.contour;
-    cp.sort_radius *= a.radius;
-    LayerContours lc = build_layer_contours(slab, cp);
-    // Slivers are no walls: a ring of sparse points broken into specks is no loop.
-    walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
-    const double cover =
-        slab.fit.empty() ? 1.0 : walls.empty() ? 0.0 : wall_coverage(walls, slab.fit, cover_reach);
-    if (cover >= p_.min_wall_coverage) {  // this attempt stands as it is
-      c.wall_fallback = lc.fallback;
-      held = true;
-      break;
+  auto read_walls = [&](ContourMethod method, HalfSlabs& slab_out, Paths& walls_out, bool& fallback_out,
+                        HalfSlabParams& hp_io) {
+    // The best attempt so far, kept only while none has held (the first usually does).
+    double best_cover = -1.0;
+    HalfSlabs best_slab;
+    Paths best_walls;
+    bool best_fallback = false;
+    double best_below = 0.0, best_above = 0.0;
+    for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
+                            Attempt{1, 1, true}, Attempt{4, 1, true}}) {
+      if (a.level && !has_level) break;
+      const double widen = std::max(0.0, 0.5 * (a.window * w0 - c.t));
+      hp_io.reach_below = std::min(widen, z_ - z_platform_);
+      hp_io.reach_above = c.top ? 0.0 : widen;
+      hp_io.flat = a.level ? p_.level : std::span<const std::uint8_t>(flat_);
+      if (a.radius == 1)  // a larger radius walks the last window again
+        slab_out = analyse_half_slabs(cloud_, z_, zt, c.top, hp_io);
+      LayerContourParams cp = p_.contour;
+      cp.method = method;
+      cp.sort_radius *= a.radius;
+      LayerContours lc = build_layer_contours(slab_out, cp);
+      // Slivers are no walls: a ring of sparse points broken into specks is no loop.
+      walls_out = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
+      const double cover = slab_out.fit.empty() ? 1.0
+                           : walls_out.empty()  ? 0.0
+                                                : wall_coverage(walls_out, slab_out.fit, cover_reach);
+      if (cover >= p_.min_wall_coverage) {  // this attempt stands as it is
+        fallback_out = lc.fallback;
+        return;
+      }
+      if (cover > best_cover) {
+        best_cover = cover;
+        best_slab = slab_out;
+        best_walls = walls_out;
+        best_fallback = lc.fallback;
+        best_below = hp_io.reach_below;
+        best_above = hp_io.reach_above;
+      }
     }
-    if (cover > best_cover) {
-      best_cover = cover;
-      best_slab = slab;
-      best_walls = walls;
-      best_fallback = lc.fallback;
-      best_below = hp.reach_below;
-      best_above = hp.reach_above;
-    }
-  }
-  if (!held) {
-    slab = std::move(best_slab);
-    walls = std::move(best_walls);
-    c.wall_fallback = best_fallback;
-    hp.reach_below = best_below;  // the window the walls came from (the band reading's key)
-    hp.reach_above = best_above;
-  }
+    slab_out = std::move(best_slab);
+    walls_out = std::move(best_walls);
+    fallback_out = best_fallback;
+    hp_io.reach_below = best_below;  // the window the walls came from (the band reading's key)
+    hp_io.reach_above = best_above;
+  };
+  read_walls(p_.contour.method, slab, walls, c.wall_fallback, hp);
   c.points = slab.points;
   // The layer's region from its walls: the caps' demands, touching pieces parted,
   // enclosed gaps filled, slivers dropped.
@@ -584,12 +590,24 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // sized again (size_layer, was_reading) with the same slab's WAS loops read where
   // ANSAS's fail, with the same moves, kept only if they hold. Reported per layer as
   // WAS's walls (ansas_fallback_layers), as when ANSAS closes no loop.
-  if (!c.ok && was_reading && !c.wall_fallback && slab.fit.size() >= 8) {
-    LayerContourParams cp = p_.contour;
-    cp.method = ContourMethod::was;
-    LayerContours lc = build_layer_contours(slab, cp);
-    Paths was_walls = p_.sliver_width > 0 ? drop_slivers(lc.contours, p_.sliver_width) : std::move(lc.contours);
-    if (!was_walls.empty() && second_reading(std::move(was_walls), "was")) c.wall_fallback = true;
+  // WAS's walls are read as WAS would read them: its own attempts (the window and walk
+  // that account for its points), not ANSAS's (a torus's tube bottom, all flat points
+  // in a 0.04 mm slab: ANSAS's walk holds its 15 wall points in one loop, WAS reads
+  // the annulus from a taller window).
+  if (!c.ok && was_reading && !c.wall_fallback) {
+    HalfSlabs was_slab;
+    Paths was_walls;
+    bool was_fallback = false;
+    HalfSlabParams was_hp = hp;
+    read_walls(ContourMethod::was, was_slab, was_walls, was_fallback, was_hp);
+    if (!was_walls.empty()) {
+      std::swap(slab, was_slab);  // the caps' demands come from the slab the walls are read from
+      if (second_reading(std::move(was_walls), "was")) {
+        c.wall_fallback = true;
+      } else {
+        std::swap(slab, was_slab);
+      }
+    }
   }
   if (trace_) {
     const SurfacePatchError pe = c.part.all();

@@ -189,6 +189,18 @@ TEST(SliceCloud, TorusByAnsasNoLayerFillsTheHole) {
   }
 }
 
+// The tube's bottom: a thin slab of flat points only. ANSAS's walk closes its few wall
+// points of the contour window into one loop around the whole ring, which leaves the
+// strip under the tube's inner underside filled (0.33 mm part -> scan); WAS reads the
+// annulus from a taller window. ANSAS's layers that no thickness holds are sized again
+// with WAS's walls read as WAS reads them (its own windows), and hold both ways.
+TEST(SliceCloud, TorusByAnsasHoldsBothWays) {
+  SliceParams p = params(0.06);
+  p.method = ContourMethod::ansas;
+  const SliceResult r = slice_cloud(synth("torus", 100000), p);
+  expect_sound(r, 0.06);
+}
+
 TEST(SliceCloud, BlockWithHoleAndStepFlatFacesHold) {
   const SliceResult r = slice_cloud(synth("block", 60000), params(0.06));
   expect_sound(r, 0.06);
