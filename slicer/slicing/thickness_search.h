@@ -139,7 +139,7 @@ class ThicknessSearch {
   // thicker one whose band holds past a thinner one's failure (a sparse scan), or -1.
   double rough_thickness(double t_max, double* t_far = nullptr) const;
   // Judge a candidate thickness for the layer on z_: const, so several run at once.
-  // was_reading (ANSAS): where ANSAS's loops fail, read the slab's WAS loops too.
+  // was_reading (ANSAS): where ANSAS's loops fail, read WAS's loops too, as WAS reads them (its own windows).
   Candidate evaluate(double t, bool strict, bool was_reading) const;
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
