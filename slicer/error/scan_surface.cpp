@@ -37,6 +37,27 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+// n values of T on the stack when n <= N, else on the heap: the neighbour lists of a
+// fit or a sample, which run millions of times (each a few microseconds).
+template <class T, std::size_t N>
+class Scratch {
+ public:
+  explicit Scratch(std::size_t n) {
+    if (n > N) {
+      heap_.resize(n);
+      data_ = heap_.data();
+    }
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  T* data() { return data_; }
+
+ private:
+  T local_[N];
+  std::vector<T> heap_;
+  T* data_ = local_;
+};
+
 // The rows of `points` in Morton (z-) order of their cells on a 2^21 grid over the
 // bounding box; ties by row, so the order is a function of the input.
 std::vector<std::size_t> spatial_order(const CloudPoints& points) {
@@ -61,7 +82,8 @@ std::vector<std::size_t> spatial_order(const CloudPoints& points) {
     std::uint64_t key = 0;
     for (int d = 0; d < 3; ++d) {
       const double f = (points(static_cast<Eigen::Index>(i), d) - lo(d)) / extent;
-      key |= spread(static_cast<std::uint64_t>(std::clamp(f, 0.0, 1.0) * kCells)) << d;
+      const double cell = f > 0 ? std::min(f, 1.0) * kCells : 0.0;  // (a NaN goes to 0)
+      key |= spread(static_cast<std::uint64_t>(cell)) << d;
     }
     keyed[i] = {key, i};
   }
@@ -108,23 +130,10 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   // larger neighbourhood (knn returns them nearest first).
   const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
   const std::size_t k = std::min(p_.k, kb);
-  // (On the stack for the usual sizes: a fit is a few microseconds, and it runs for
-  // nearly every point.)
-  constexpr std::size_t kLocal = 64;
-  std::size_t idx_local[kLocal];
-  double d2_local[kLocal], angle_local[kLocal];
-  std::vector<std::size_t> idx_heap;
-  std::vector<double> d2_heap, angle_heap;
-  std::size_t* idx = idx_local;
-  double *d2 = d2_local, *angle = angle_local;
-  if (kb > kLocal) {
-    idx_heap.resize(kb);
-    d2_heap.resize(kb);
-    angle_heap.resize(kb);
-    idx = idx_heap.data();
-    d2 = d2_heap.data();
-    angle = angle_heap.data();
-  }
+  Scratch<std::size_t, 64> idx_buf(kb);
+  Scratch<double, 64> d2_buf(kb), angle_buf(kb);
+  std::size_t* idx = idx_buf.data();
+  double *d2 = d2_buf.data(), *angle = angle_buf.data();
   const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
   const std::size_t nb = tree_.knn(q.data(), kb, idx, d2);
   const std::size_t n = std::min(k, nb);
@@ -575,19 +584,10 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     }
   }
   const std::size_t want = std::min(std::max<std::size_t>(p_.mesh_k, 3), size());
-  constexpr std::size_t kLocal = 64;  // on the stack for the usual mesh_k
-  std::size_t idx16_local[kLocal];
-  double dd16_local[kLocal];
-  std::vector<std::size_t> idx16_heap;
-  std::vector<double> dd16_heap;
-  std::size_t* idx16 = idx16_local;
-  double* dd16 = dd16_local;
-  if (want > kLocal) {
-    idx16_heap.resize(want);
-    dd16_heap.resize(want);
-    idx16 = idx16_heap.data();
-    dd16 = dd16_heap.data();
-  }
+  Scratch<std::size_t, 64> idx16_buf(want);
+  Scratch<double, 64> dd16_buf(want);
+  std::size_t* idx16 = idx16_buf.data();
+  double* dd16 = dd16_buf.data();
   const std::size_t n = tree_.knn(q.data(), want, idx16, dd16);
   const Local near = local(idx16, dd16, n);
   if (measures(near) && near.clean) return s;
