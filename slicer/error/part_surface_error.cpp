@@ -115,16 +115,9 @@ void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, int
     // beside it begins (a rim beyond ε is beyond ε whatever the next layer does).
     double worst = d;
     Eigen::Vector3d at = q;
-    if (finest && (rim & 1)) {
-      const Eigen::Vector3d qe(c2.x(), c2.y(), z0);
-      const ScanSample se = scan.sample(qe);
-      if (!se.unscanned && se.distance > worst) {
-        worst = se.distance;
-        at = qe;
-      }
-    }
-    if (finest && (rim & 2)) {
-      const Eigen::Vector3d qe(c2.x(), c2.y(), z1);
+    for (int edge = 0; edge < 2 && finest; ++edge) {
+      if (!(rim & (1 << edge))) continue;
+      const Eigen::Vector3d qe(c2.x(), c2.y(), edge == 0 ? z0 : z1);
       const ScanSample se = scan.sample(qe);
       if (!se.unscanned && se.distance > worst) {
         worst = se.distance;
