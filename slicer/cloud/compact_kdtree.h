@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "slicer/cloud/point_cloud.h"
+#include "slicer/cloud/scratch.h"
 
 namespace cloudrp {
 
@@ -48,19 +49,10 @@ class CompactKdTree {
   // The k nearest points to q: index[0..n) and dist2[0..n), n <= k, nearest first.
   std::size_t knn(const double q[3], std::size_t k, std::size_t* index, double* dist2) const {
     if (k == 0 || size() == 0) return 0;
-    constexpr std::size_t kLocal = 128;
-    std::uint32_t idx_local[kLocal];
-    float d2_local[kLocal];
-    std::vector<std::uint32_t> idx_heap;
-    std::vector<float> d2_heap;
-    std::uint32_t* idx = idx_local;
-    float* d2 = d2_local;
-    if (k > kLocal) {
-      idx_heap.resize(k);
-      d2_heap.resize(k);
-      idx = idx_heap.data();
-      d2 = d2_heap.data();
-    }
+    Scratch<std::uint32_t, 128> idx_buf(k);
+    Scratch<float, 128> d2_buf(k);
+    std::uint32_t* idx = idx_buf.data();
+    float* d2 = d2_buf.data();
     const float qf[3] = {static_cast<float>(q[0] - centre_(0)), static_cast<float>(q[1] - centre_(1)),
                          static_cast<float>(q[2] - centre_(2))};
     const std::size_t n = tree_->knnSearch(qf, k, idx, d2);

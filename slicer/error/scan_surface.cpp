@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "slicer/cloud/scratch.h"
 #include "slicer/geometry/delaunay2.h"
 
 namespace cloudrp {
@@ -36,27 +37,6 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
-
-// n values of T on the stack when n <= N, else on the heap: the neighbour lists of a
-// fit or a sample, which run millions of times (each a few microseconds).
-template <class T, std::size_t N>
-class Scratch {
- public:
-  explicit Scratch(std::size_t n) {
-    if (n > N) {
-      heap_.resize(n);
-      data_ = heap_.data();
-    }
-  }
-  Scratch(const Scratch&) = delete;
-  Scratch& operator=(const Scratch&) = delete;
-  T* data() { return data_; }
-
- private:
-  T local_[N];
-  std::vector<T> heap_;
-  T* data_ = local_;
-};
 
 // The rows of `points` in Morton (z-) order of their cells on a 2^21 grid over the
 // bounding box; ties by row, so the order is a function of the input.

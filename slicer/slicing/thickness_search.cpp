@@ -471,10 +471,6 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
       if (p_.sliver_width > 0) centred = drop_slivers(centred, p_.sliver_width);
       if (!contour_problems(centred, 1).empty()) centred = separate_touching(centred);
       auto centred_region = std::make_unique<RegionIndex>(centred);
-      // What the unmoved walls' judgement found, kept for the moves below and the report.
-      const int unmoved_direction = direction;
-      LayerSurfaceError unmoved_part = c.part;
-      std::vector<std::size_t> unmoved_pending = c.pending;
       const bool centred_ok = judge(centred, *centred_region);
       if (trace_) {
         const SurfacePatchError pe = c.part.all();
@@ -486,16 +482,15 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
         c.contours = std::move(centred);
         region = std::move(centred_region);
         c.ok = true;
-      } else {
-        direction = unmoved_direction;
-        c.part = std::move(unmoved_part);
-        c.pending = std::move(unmoved_pending);
+      } else {  // the unmoved walls' judgement, for the moves below and the report
+        direction = first.direction;
+        c.part = first.part;
+        c.pending = first.pending;
       }
     }
     if (!c.ok && direction != 0 && !c.contours.empty()) {
       const double sign = direction;
       const Paths unmoved = c.contours;
-
       for (const double f : {0.25, 0.5}) {
         Paths moved = offset_region(unmoved, sign * f * p_.tol);
         if (p_.sliver_width > 0) moved = drop_slivers(moved, p_.sliver_width);
@@ -587,13 +582,13 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   }
   // ANSAS's loops over a gently sloping face (a wide band of points in a thin slab)
   // break into many. When no thickness of a layer holds with ANSAS's loops, the layer is
-  // sized again (size_layer, was_reading) with the same slab's WAS loops read where
-  // ANSAS's fail, with the same moves, kept only if they hold. Reported per layer as
-  // WAS's walls (ansas_fallback_layers), as when ANSAS closes no loop.
-  // WAS's walls are read as WAS would read them: its own attempts (the window and walk
-  // that account for its points), not ANSAS's (a torus's tube bottom, all flat points
-  // in a 0.04 mm slab: ANSAS's walk holds its 15 wall points in one loop, WAS reads
-  // the annulus from a taller window).
+  // sized again (size_layer, was_reading) with WAS's loops read where ANSAS's fail, with
+  // the same moves, kept only if they hold. Reported per layer as WAS's walls
+  // (ansas_fallback_layers), as when ANSAS closes no loop. WAS's walls are read as WAS
+  // reads them, by its own attempts (the window and walk that account for its points),
+  // not from the slab ANSAS's attempts chose (a torus's tube bottom, all flat points in
+  // a 0.04 mm slab: ANSAS's walk holds its 15 wall points in one loop, where WAS closes
+  // none; WAS reads the annulus from a taller window).
   if (!c.ok && was_reading && !c.wall_fallback) {
     HalfSlabs was_slab;
     Paths was_walls;

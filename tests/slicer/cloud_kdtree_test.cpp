@@ -17,17 +17,29 @@ CloudPoints random_cloud(int n) {
   return p;
 }
 
+// A query point in the cloud's box (offset: the box's corner), and every point's
+// squared distance to it, by brute force.
+struct BruteForce {
+  double query[3];
+  std::vector<double> all;  // per row
+};
+BruteForce brute_force(const CloudPoints& p, std::mt19937_64& rng, double offset = 0.0) {
+  BruteForce b;
+  for (double& c : b.query) c = offset + static_cast<double>(rng() % 100000) / 1000.0;
+  const Eigen::RowVector3d qv(b.query[0], b.query[1], b.query[2]);
+  b.all.resize(static_cast<std::size_t>(p.rows()));
+  for (Eigen::Index i = 0; i < p.rows(); ++i) b.all[static_cast<std::size_t>(i)] = (p.row(i) - qv).squaredNorm();
+  return b;
+}
+
 TEST(CloudKdTree, KnnAndRadiusMatchBruteForce) {
   const CloudPoints p = random_cloud(3000);
   const CloudKdTree tree(p);
   std::mt19937_64 rng(10);
   for (int q = 0; q < 100; ++q) {
-    const double query[3] = {static_cast<double>(rng() % 100000) / 1000.0,
-                             static_cast<double>(rng() % 100000) / 1000.0,
-                             static_cast<double>(rng() % 100000) / 1000.0};
-    const Eigen::RowVector3d qv(query[0], query[1], query[2]);
-    std::vector<double> all(static_cast<std::size_t>(p.rows()));
-    for (Eigen::Index i = 0; i < p.rows(); ++i) all[static_cast<std::size_t>(i)] = (p.row(i) - qv).squaredNorm();
+    const BruteForce bf = brute_force(p, rng);
+    const double* query = bf.query;
+    const std::vector<double>& all = bf.all;
     std::vector<double> sorted = all;
     std::sort(sorted.begin(), sorted.end());
 
@@ -57,12 +69,9 @@ TEST(CompactKdTree, KnnMatchesBruteForceAndGivesExactDistances) {
     const CompactKdTree tree(p);
     std::mt19937_64 rng(10);
     for (int q = 0; q < 100; ++q) {
-      const double query[3] = {offset + static_cast<double>(rng() % 100000) / 1000.0,
-                               offset + static_cast<double>(rng() % 100000) / 1000.0,
-                               offset + static_cast<double>(rng() % 100000) / 1000.0};
-      const Eigen::RowVector3d qv(query[0], query[1], query[2]);
-      std::vector<double> all(static_cast<std::size_t>(p.rows()));
-      for (Eigen::Index i = 0; i < p.rows(); ++i) all[static_cast<std::size_t>(i)] = (p.row(i) - qv).squaredNorm();
+      const BruteForce bf = brute_force(p, rng, offset);
+      const double* query = bf.query;
+      const std::vector<double>& all = bf.all;
       std::vector<double> sorted = all;
       std::sort(sorted.begin(), sorted.end());
       for (const std::size_t k : {std::size_t{1}, std::size_t{8}, std::size_t{200}}) {
