@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
+#include <optional>
 #include <limits>
 #include <cmath>
 
+#include "slicer/error/sample_cache.h"
 #include "slicer/geometry/region_index.h"
 #include "slicer/geometry/region_ops.h"
 
@@ -145,18 +148,22 @@ void wall_cell(const Loop& loop, double s0, double s1, double z0, double z1, int
   }
 }
 
-// A cap cell: the square of side h centred on c. `start`: the start cell's side.
-void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double start, double z,
-              const ScanSurface& scan, const Resolved& r, std::atomic<bool>& stop,
+// A cap cell: the square (ix, iy) of side h = coarse / 2^level on the grid anchored at
+// the origin (centre ((ix + ½)h, (iy + ½)h)): every cap on one plane is cut on one grid,
+// so a judge that measures several caps on a plane may keep the samples (cache).
+// `start`: the start cell's side.
+void cap_cell(const RegionIndex& cap, std::int64_t ix, std::int64_t iy, int level, double coarse, double start,
+              double z, const ScanSurface& scan, const Resolved& r, SampleCache* cache, std::atomic<bool>& stop,
               SurfacePatchError& e) {
   if (r.stop && stop.load(std::memory_order_relaxed)) return;
+  const double h = std::ldexp(coarse, -level);
+  const Eigen::Vector2d c((static_cast<double>(ix) + 0.5) * h, (static_cast<double>(iy) + 0.5) * h);
   const double radius = h * std::sqrt(0.5);
   const bool inside = cap.contains(c);
   if (!inside && cap.boundary_distance(c, radius) == RegionIndex::kInf) return;  // off the cap
-  const double k = 0.25 * h;
   auto split = [&] {
     for (int i = 0; i < 4; ++i)
-      cap_cell(cap, c + Eigen::Vector2d((i & 1) ? k : -k, (i & 2) ? k : -k), 0.5 * h, start, z, scan, r, stop, e);
+      cap_cell(cap, 2 * ix + (i & 1), 2 * iy + ((i >> 1) & 1), level + 1, coarse, start, z, scan, r, cache, stop, e);
   };
   // Wider than a start cell (the coarse cells that find the cap in its bounding box):
   // no bound could hold, so no sample is taken; the start cells below decide.
@@ -167,7 +174,14 @@ void cap_cell(const RegionIndex& cap, const Eigen::Vector2d& c, double h, double
   const Eigen::Vector3d q(c.x(), c.y(), z);
   const bool finest = h <= r.finest * (1.0 + 1e-9);
   if (finest && !inside) return;  // the part in the cap lies at its rim: measured on the wall
-  const ScanSample smp = scan.sample(q);
+  ScanSample smp;
+  const SampleCache::Key key = SampleCache::key(z, level, ix, iy);
+  if (std::optional<ScanSample> kept = cache ? cache->find(key) : std::nullopt) {
+    smp = *kept;
+  } else {
+    smp = scan.sample(q);
+    if (cache) cache->insert(key, smp);
+  }
   const double d = smp.distance;
   if (smp.unscanned && (finest || d > radius + r.finest)) {
     if (inside) e.area_unscanned += h * h;
@@ -270,21 +284,22 @@ SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-  // Start cells of side h on a grid from lo, found from coarse cells of 8h on the same
-  // grid: a cap is mostly a thin ring in a wide bounding box, and a coarse cell off it
-  // costs one test, not 64.
+  // Start cells of side h, found from coarse cells of 8h on the same grid (anchored at
+  // the origin, see cap_cell): a cap is mostly a thin ring in a wide bounding box, and a
+  // coarse cell off it costs one test, not 64.
   const double h = start_cell(r), coarse = 8.0 * h;
-  const std::size_t nx = static_cast<std::size_t>(std::ceil((hi.x() - lo.x() + h) / coarse));
-  const std::size_t ny = static_cast<std::size_t>(std::ceil((hi.y() - lo.y() + h) / coarse));
+  const auto cell_of = [&](double v) { return static_cast<std::int64_t>(std::floor(v / coarse)); };
+  const std::int64_t i0 = cell_of(lo.x()), i1 = cell_of(hi.x()), j0 = cell_of(lo.y()), j1 = cell_of(hi.y());
+  const std::size_t ny = static_cast<std::size_t>(j1 - j0 + 1);
   std::vector<SurfacePatchError> parts(ny);
   FirstFailure first;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny, 1), [&](const tbb::blocked_range<std::size_t>& b) {
     for (std::size_t j = b.begin(); j < b.end(); ++j) {
       if (r.stop && first.skip(j)) return;
       std::atomic<bool> stop{false};  // this row's own
-      for (std::size_t i = 0; i < nx && !(r.stop && stop.load()); ++i)
-        cap_cell(index, lo + Eigen::Vector2d((static_cast<double>(i) + 0.5) * coarse, (static_cast<double>(j) + 0.5) * coarse),
-                 coarse, h, z, scan, r, stop, parts[j]);
+      for (std::int64_t i = i0; i <= i1 && !(r.stop && stop.load()); ++i)
+        cap_cell(index, i, j0 + static_cast<std::int64_t>(j), 0, coarse, h, z, scan, r, params.cap_cache, stop,
+                 parts[j]);
       if (stop.load()) first.failed(j);
     }
   });

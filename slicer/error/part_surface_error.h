@@ -18,7 +18,9 @@
 // edge is sampled on that edge too: a sloping wall lies farthest from the surface at its
 // rim. Cap cells are sampled at their centres inside the cap region (found from coarse
 // cells of 8 start cells, which are not sampled); the rim of a cap is the end of a wall
-// and is measured there. Surface that
+// and is measured there. Cap cells lie on one grid per plane, anchored at the origin (not
+// at a cap's bounding box), so the caps of several candidate regions on one plane share
+// their samples (PartSurfaceParams::cap_cache). Surface that
 // faces an opening of the scan (scan_surface.h: beyond a boundary point's neighbourhood)
 // has nothing to be compared with: it is counted apart (area_unscanned) and reported, not
 // judged. Approximate:
@@ -40,11 +42,16 @@
 
 namespace cloudrp {
 
+class SampleCache;
+
 struct PartSurfaceParams {
   double tol = 0.1;            // ε, mm
   double finest = 0.0;         // finest cell, mm (0: ε/4)
   double refine_above = 0.0;   // refine cells whose bound exceeds this, mm (0: ε)
   bool stop_at_first = false;  // stop at the first sample beyond ε (a judge, not a report)
+  // Where cap samples are kept (sample_cache.h), for a judge that measures several caps on
+  // one plane; null: none kept. The figures are the same either way.
+  SampleCache* cap_cache = nullptr;
 };
 
 struct SurfacePatchError {

@@ -8,6 +8,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "slicer/cloud/scratch.h"
 #include "slicer/geometry/delaunay2.h"
@@ -58,24 +59,29 @@ std::vector<std::size_t> spatial_order(const CloudPoints& points) {
     return x;
   };
   std::vector<std::pair<std::uint64_t, std::size_t>> keyed(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t key = 0;
-    for (int d = 0; d < 3; ++d) {
-      const double f = (points(static_cast<Eigen::Index>(i), d) - lo(d)) / extent;
-      const double cell = f > 0 ? std::min(f, 1.0) * kCells : 0.0;  // (a NaN goes to 0)
-      key |= spread(static_cast<std::uint64_t>(cell)) << d;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const tbb::blocked_range<std::size_t>& b) {
+    for (std::size_t i = b.begin(); i < b.end(); ++i) {
+      std::uint64_t key = 0;
+      for (int d = 0; d < 3; ++d) {
+        const double f = (points(static_cast<Eigen::Index>(i), d) - lo(d)) / extent;
+        const double cell = f > 0 ? std::min(f, 1.0) * kCells : 0.0;  // (a NaN goes to 0)
+        key |= spread(static_cast<std::uint64_t>(cell)) << d;
+      }
+      keyed[i] = {key, i};
     }
-    keyed[i] = {key, i};
-  }
-  std::sort(keyed.begin(), keyed.end());
+  });
+  // (Keys with their rows are unique: the order is the same however the sort runs.)
+  tbb::parallel_sort(keyed.begin(), keyed.end());
   for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
   return order;
 }
 
 CloudPoints reordered(const CloudPoints& points, const std::vector<std::size_t>& order) {
   CloudPoints out(points.rows(), 3);
-  for (std::size_t i = 0; i < order.size(); ++i)
-    out.row(static_cast<Eigen::Index>(i)) = points.row(static_cast<Eigen::Index>(order[i]));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 16384), [&](const tbb::blocked_range<std::size_t>& b) {
+    for (std::size_t i = b.begin(); i < b.end(); ++i)
+      out.row(static_cast<Eigen::Index>(i)) = points.row(static_cast<Eigen::Index>(order[i]));
+  });
   return out;
 }
 
@@ -135,6 +141,7 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   pl.centre = c;
   pl.normal = es.eigenvectors().col(0).normalized();
   pl.radius2 = d2[n - 1];
+  pl.wide_radius = static_cast<float>(std::sqrt(d2[nb - 1]));
   pl.planar = sum > 0 && ev(0) / sum <= p_.max_variation;
   // Boundary: the largest angular gap between the boundary_k neighbours around p in the
   // plane of the two larger principal directions. (With randomly placed points a gap
@@ -212,6 +219,30 @@ void ScanSurface::fit_all() const {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), 4096), [&](const tbb::blocked_range<std::size_t>& b) {
     for (std::size_t i = b.begin(); i < b.end(); ++i) plane(i);
   });
+  // Each point's distance to the nearest boundary point: a tree of the boundary points
+  // (few on a closed scan), one nearest query per point.
+  std::vector<Eigen::Index> rows;
+  for (std::size_t i = 0; i < size(); ++i)
+    if (planes_[i].boundary) rows.push_back(static_cast<Eigen::Index>(i));
+  std::vector<float> field(size(), std::numeric_limits<float>::infinity());
+  if (!rows.empty()) {
+    CloudPoints bpts(static_cast<Eigen::Index>(rows.size()), 3);
+    for (std::size_t j = 0; j < rows.size(); ++j) bpts.row(static_cast<Eigen::Index>(j)) = points_.row(rows[j]);
+    const CompactKdTree btree(bpts);
+    // Less a margin for float's rounding (the trees pick neighbours as float sees them:
+    // within ~1e-5 of the extent), so the field is never more than the true distance.
+    const double margin = 1e-4 * std::max((points_.colwise().maxCoeff() - points_.colwise().minCoeff()).maxCoeff(), 1e-3);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), 4096), [&](const tbb::blocked_range<std::size_t>& b) {
+      for (std::size_t i = b.begin(); i < b.end(); ++i) {
+        std::size_t j[2] = {0, 0};  // (two slots: the compiler cannot see that knn writes one)
+        double d2[2] = {0, 0};
+        const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
+        if (btree.knn(q.data(), 1, j, d2) == 1)
+          field[i] = static_cast<float>(std::max(0.0, std::sqrt(d2[0]) - margin) * (1.0 - 1e-6));
+      }
+    });
+  }
+  to_boundary_ = std::move(field);
 }
 
 bool ScanSurface::edge_of(std::size_t i) const {
@@ -486,8 +517,14 @@ ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {
     any_flagged = any_flagged || pj.boundary;
     open = (opens(idx[j], dd[j], pj) && ++flagged >= 2) || (past(idx[j], pj, kLenient) && edge_of(idx[j]));
   }
-  if (!open && (any_flagged || d2 > pl.radius2)) {
-    // The wider look (boundary_k nearest): only near flagged points, or far from the data.
+  // The wider look (boundary_k nearest): only near flagged points, or far from the data;
+  // and not where no boundary point can be among them. q's boundary_k nearest lie within
+  // d + r of q (r: the nearest point's own boundary_k radius; its neighbours are that near
+  // q), so within 2d + r of the nearest point: if the nearest boundary point is farther
+  // (to_boundary_, after fit_all), the look would find nothing to open.
+  const bool boundary_near = to_boundary_.empty() || static_cast<double>(to_boundary_[i]) <=
+                                                         2.0 * s.distance + static_cast<double>(pl.wide_radius) * (1.0 + 1e-6);
+  if (!open && (any_flagged || d2 > pl.radius2) && boundary_near) {
     const std::size_t kb = std::min(p_.boundary_k, size());
     std::vector<std::size_t> ib(kb);
     std::vector<double> db(kb);

@@ -138,7 +138,10 @@ class ScanSurface {
   // Fit every point's plane now, in parallel and in spatial order: for a caller that
   // will query all over the cloud (the slicer's judge touches nearly every point's
   // plane; on the 1.1 M-point cow 2.1 s on 2 cores, against 9.4 s of one core fitting
-  // them one query at a time in the file's order). Optional.
+  // them one query at a time in the file's order). Optional; it also finds each point's
+  // distance to the scan's boundary, which spares sample() its wider look far from any
+  // opening (the same answers, sooner). Not thread-safe against queries running at the
+  // same time: call it before querying from several threads.
   void fit_all() const;
 
   // Distance (mm) from q to the scanned surface (see the model above); +inf for an
@@ -167,6 +170,7 @@ class ScanSurface {
   struct Plane {
     Eigen::Vector3d centre{0, 0, 0}, normal{0, 0, 1};
     double radius2 = 0.0;  // squared radius of the neighbourhood, mm²
+    float wide_radius = 0.0f;  // distance to the farthest of its boundary_k nearest, mm
     bool planar = false;
     bool boundary = false;  // on the scan's boundary (angular gap)
     Eigen::Vector3d gap{0, 0, 0};  // unit, in the tangent plane: toward the opening
@@ -192,6 +196,10 @@ class ScanSurface {
   mutable std::vector<Plane> planes_;
   mutable std::unique_ptr<std::atomic<std::uint8_t>[]> state_;  // 0 none, 1 fitting, 2 done
   mutable std::unique_ptr<std::atomic<std::uint8_t>[]> edge_;   // 0 unknown, 1 no, 2 yes
+  // After fit_all(): each point's distance to the nearest boundary point (mm, +inf when
+  // the scan has none). A query whose boundary_k nearest cannot hold a boundary point
+  // skips the wider look of sample() (see there); empty until fit_all().
+  mutable std::vector<float> to_boundary_;
 };
 
 }  // namespace cloudrp

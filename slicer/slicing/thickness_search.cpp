@@ -429,6 +429,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     // stopping at the first sample beyond ε.
     PartSurfaceParams sp = report_surface_params(p_.tol);
     sp.stop_at_first = true;
+    sp.cap_cache = &cap_cache_;
     static const Paths kNone;
     c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), contours, z_, zt, c.top,
                                  *p_.scan, sp);
@@ -655,6 +656,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
   out.z_bottom = z_;
   out.strict = strict;
   built.pending_in = pending_;
+  cap_cache_.clear();  // a new bottom plane (no candidate is being judged)
   const double zmax = cloud_.z_max();
   const double remaining = zmax - z_;
   const double t_max = std::max(p_.min_layer, std::min(p_.max_layer, t_limit_));

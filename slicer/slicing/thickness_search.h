@@ -55,6 +55,7 @@
 
 #include "slicer/error/layered_solid.h"
 #include "slicer/error/part_surface_error.h"
+#include "slicer/error/sample_cache.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/slicing/column_extent.h"
 #include "slicer/slicing/layer_contours.h"
@@ -170,6 +171,9 @@ class ThicknessSearch {
   // backtrack. Shared by the two candidates judged side by side.
   mutable std::map<std::array<double, 4>, Paths> band_cache_;
   mutable std::mutex band_mutex_;
+  // The cap samples of the layer being sized (its candidates share the bottom plane);
+  // emptied when the next layer is sized.
+  mutable SampleCache cap_cache_;
 };
 
 }  // namespace cloudrp

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "slicer/error/sample_cache.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
 #include "tests/support/brute_force_geometry.h"
@@ -267,6 +268,32 @@ TEST(PartSurfaceError, StopAtFirstStillFails) {
   EXPECT_FALSE(e.all().holds(kEps));
   const LayerSurfaceError ok = layer_surface_error({disc(kR)}, {disc(kR)}, 2.0, 2.1, false, scan, p);
   EXPECT_TRUE(ok.all().holds(kEps));
+}
+
+// The thickness search keeps the cap samples of a plane (SampleCache) for the next
+// candidate of the same layer: caps of different regions on one plane share the grid, so
+// the second cap is served partly from the first's samples, and every figure is what the
+// sampler finds without the cache.
+TEST(PartSurfaceError, KeptCapSamplesGiveTheSameFigures) {
+  const CloudPoints pts = tube();
+  const ScanSurface scan(pts);
+  const PartSurfaceParams plain = params();
+  SampleCache cache;
+  PartSurfaceParams kept = plain;
+  kept.cap_cache = &cache;
+  const Paths ring{disc(kR), reversed(disc(2.0))};
+  const Paths wider{disc(kR + 0.3), reversed(disc(2.0))}, filled{disc(kR)};
+  for (const Paths* region : {&ring, &wider, &filled, &ring}) {
+    const SurfacePatchError a = cap_error({}, *region, 0.0, scan, plain);
+    const SurfacePatchError b = cap_error({}, *region, 0.0, scan, kept);
+    EXPECT_EQ(a.worst, b.worst);
+    EXPECT_EQ(a.where, b.where);
+    EXPECT_EQ(a.area, b.area);
+    EXPECT_EQ(a.area_over, b.area_over);
+    EXPECT_EQ(a.area_unscanned, b.area_unscanned);
+    EXPECT_EQ(a.samples, b.samples);
+  }
+  EXPECT_GT(cache.size(), 0u);
 }
 
 // The search moves a wall by where the first failing sample lies, so which sample that is

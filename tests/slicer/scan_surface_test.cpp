@@ -247,6 +247,25 @@ TEST(ScanSurface, ARandomlySampledOpenRimIsFoundAndTheCapAcrossItIsUnscanned) {
   }
 }
 
+// fit_all() also finds each point's distance to the scan's boundary, and sample() then
+// skips its wider look where no boundary point can be among the query's neighbours: the
+// answers must be those of the lazily fitted model, near the open rim and far from it.
+TEST(ScanSurface, FittingAllAtOnceGivesTheSameAnswers) {
+  Rng rng(29);
+  const CloudPoints pts = random_sphere(5.0, 0.0, 20000, rng);  // a dome, open at its rim
+  const ScanSurface lazy(pts), all(pts);
+  all.fit_all();
+  std::size_t unscanned = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d q(rng.sym(7.0), rng.sym(7.0), rng.range(-1.5, 6.5));
+    const ScanSample a = lazy.sample(q), b = all.sample(q);
+    EXPECT_EQ(a.distance, b.distance) << q.transpose();
+    EXPECT_EQ(a.unscanned, b.unscanned) << q.transpose();
+    unscanned += a.unscanned ? 1 : 0;
+  }
+  EXPECT_GT(unscanned, 100u);  // the rim's openings were asked about too
+}
+
 TEST(ScanSurface, PastTheNoisyEdgeOfARandomPatchIsUnscanned) {
   // A square patch sampled at random, with noise across it as large as a tenth of the
   // spacing: past its edges, in its plane, nothing was scanned; over it, a sample is
