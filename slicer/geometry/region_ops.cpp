@@ -57,18 +57,21 @@ Paths region_difference(const Paths& a, const Paths& b) {
   return run(ClipperLib::ctDifference, a, b);
 }
 
+double mean_width_mm(const Path& loop) {
+  double perimeter = 0.0;
+  for (std::size_t i = 0, n = loop.size(); i < n; ++i) {
+    const Point2& a = loop[i];
+    const Point2& b = loop[(i + 1) % n];
+    perimeter += std::hypot(to_mm(b.x - a.x), to_mm(b.y - a.y));
+  }
+  return perimeter > 0 ? 2.0 * std::fabs(signed_area_mm2(loop)) / perimeter : 0.0;
+}
+
 Paths drop_slivers(const Paths& region, double width_mm) {
   Paths kept;
   bool dropped = false;
   for (const Path& p : region) {
-    double perimeter = 0.0;
-    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-      const Point2& a = p[i];
-      const Point2& b = p[(i + 1) % n];
-      perimeter += std::hypot(to_mm(b.x - a.x), to_mm(b.y - a.y));
-    }
-    const double width = perimeter > 0 ? 2.0 * std::fabs(signed_area_mm2(p)) / perimeter : 0.0;
-    if (width < width_mm) {
+    if (mean_width_mm(p) < width_mm) {
       dropped = true;
     } else {
       kept.push_back(p);

@@ -18,6 +18,10 @@ Paths region_difference(const Paths& a, const Paths& b);  // a minus b
 // boolean results that merely touch. Used only where contour_problems() finds any.
 Paths separate_touching(const Paths& region, double delta_mm = 5e-4);
 
+// A loop's mean width, 2·|area| / perimeter (mm): its width for a long thin strip, its
+// radius for a disc. 0 for a loop of no length.
+double mean_width_mm(const Path& loop);
+
 // The region without its slivers: loops (outer or hole) whose mean width
 // 2·|area| / perimeter is under width_mm are dropped — an outer sliver is no material, a
 // sliver hole no hole — and the rest cleaned again (a hole whose outer loop went goes too).

@@ -337,6 +337,18 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // Sets the slab read, its walls, whether ANSAS fell back to WAS's loops, and the
   // window (hp's reach).
   const bool has_level = !p_.level.empty();
+  // A ring of sparse points may also be read as a chain of fragments, each near its own
+  // points (the coverage holds) with the ring's inside lost: outer loops narrower than
+  // kFragmentWidth ε on average, kFragments or more of them. Such a reading stands only if
+  // no later attempt accounts for its points with fewer fragments.
+  constexpr double kFragmentWidth = 3.0;
+  constexpr std::size_t kFragments = 3;
+  auto fragments = [&](const Paths& w) {
+    std::size_t n = 0;
+    for (const Path& loop : w)
+      if (!is_hole(loop) && mean_width_mm(loop) < kFragmentWidth * p_.tol) ++n;
+    return n;
+  };
   auto read_walls = [&](ContourMethod method, HalfSlabs& slab_out, Paths& walls_out, bool& fallback_out,
                         HalfSlabParams& hp_io) {
     // The best attempt so far, kept only while none has held (the first usually does).
@@ -345,6 +357,12 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     Paths best_walls;
     bool best_fallback = false;
     double best_below = 0.0, best_above = 0.0;
+    // The covering attempt with the fewest fragments, while each has kFragments or more.
+    std::size_t broken_count = std::numeric_limits<std::size_t>::max();
+    HalfSlabs broken_slab;
+    Paths broken_walls;
+    bool broken_fallback = false;
+    double broken_below = 0.0, broken_above = 0.0;
     for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
                             Attempt{1, 1, true}, Attempt{4, 1, true}}) {
       if (a.level && !has_level) break;
@@ -363,9 +381,21 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
       const double cover = slab_out.fit.empty() ? 1.0
                            : walls_out.empty()  ? 0.0
                                                 : wall_coverage(walls_out, slab_out.fit, cover_reach);
-      if (cover >= p_.min_wall_coverage) {  // this attempt stands as it is
-        fallback_out = lc.fallback;
-        return;
+      if (cover >= p_.min_wall_coverage) {
+        const std::size_t nf = fragments(walls_out);
+        if (nf < kFragments) {  // this attempt stands as it is
+          fallback_out = lc.fallback;
+          return;
+        }
+        if (nf < broken_count) {
+          broken_count = nf;
+          broken_slab = slab_out;
+          broken_walls = walls_out;
+          broken_fallback = lc.fallback;
+          broken_below = hp_io.reach_below;
+          broken_above = hp_io.reach_above;
+        }
+        continue;
       }
       if (cover > best_cover) {
         best_cover = cover;
@@ -375,6 +405,14 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
         best_below = hp_io.reach_below;
         best_above = hp_io.reach_above;
       }
+    }
+    if (broken_count != std::numeric_limits<std::size_t>::max()) {  // a covering reading, if broken
+      slab_out = std::move(broken_slab);
+      walls_out = std::move(broken_walls);
+      fallback_out = broken_fallback;
+      hp_io.reach_below = broken_below;
+      hp_io.reach_above = broken_above;
+      return;
     }
     slab_out = std::move(best_slab);
     walls_out = std::move(best_walls);

@@ -219,6 +219,17 @@ TEST(SeparateTouching, SliversThinnerThanTwoDeltaVanishAndValidRegionsBarelyMove
   EXPECT_TRUE(separate_touching({}, delta).empty());
 }
 
+// Mean width 2·|area| / perimeter: a strip's width, a disc's radius, either orientation.
+TEST(RegionOps, MeanWidthIsAStripsWidthAndADiscsRadius) {
+  EXPECT_NEAR(mean_width_mm(square_path(0, 0, 10)), 10.0, 1e-9);  // side 20: 2·400 / 80
+  EXPECT_NEAR(mean_width_mm(circle_path(0, 0, 3.0, 2048)), 3.0, 1e-3);
+  Path strip{to_point(0, 0), to_point(100, 0), to_point(100, 0.2), to_point(0, 0.2)};
+  EXPECT_NEAR(mean_width_mm(strip), 2 * 20.0 / 200.4, 1e-9);
+  std::reverse(strip.begin(), strip.end());
+  EXPECT_NEAR(mean_width_mm(strip), 2 * 20.0 / 200.4, 1e-9);
+  EXPECT_EQ(mean_width_mm(Path{}), 0.0);
+}
+
 TEST(SortContours, OrdersByLowestLeftVertexWhateverTheInputOrder) {
   Paths c{rect_path(5, 0, 6, 1), rect_path(0, 3, 1, 4), rect_path(0, -2, 1, -1), rect_path(-3, 9, -2, 10),
           Path{to_point(2, 5), to_point(0, 3.5), to_point(3, 6)}};
