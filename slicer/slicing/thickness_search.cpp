@@ -668,18 +668,25 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   const double z0 = z_, last0 = last_thickness_;
   const std::vector<std::size_t> pending0 = pending_;
   Built b = size_layer_once(strict, false);
-  if (b.choice.within_tol || !p_.scan || p_.contour.method != ContourMethod::ansas) return b;
+  if (!p_.scan || p_.contour.method != ContourMethod::ansas) return b;
   // No thickness holds with ANSAS's loops: again, with WAS's as a second reading of a
   // slab whose ANSAS loops fail. If that holds, it stands; if not, the first sizing.
   // (Within the backtrack too: the re-sizes of run() are sizings like any other. Only
   // after the backtrack, it missed the cow's back, where the layers of a backtrack
   // hold together only with WAS's reading.)
+  // Also where one held but at under half the rough thickness: the band test found a
+  // far thicker slab consistent, and ANSAS's loops may be what fails it (the random
+  // block's base: 0.068 mm of specks by ANSAS's loops, where its 8 mm slab holds with
+  // WAS's). Then the thicker of the two sizings stands.
+  const double t_first = b.choice.z_top - b.choice.z_bottom;
+  const bool thin = b.choice.within_tol && !b.choice.top && t_first < 0.5 * b.choice.rough_thickness;
+  if (b.choice.within_tol && !thin) return b;
   pop_layer();
   z_ = z0;
   last_thickness_ = last0;
   pending_ = pending0;
   Built r = size_layer_once(strict, true);
-  if (r.choice.within_tol) return r;
+  if (r.choice.within_tol && (!thin || r.choice.z_top - r.choice.z_bottom > t_first)) return r;
   pop_layer();
   push_layer(b.choice.z_top, b.choice.contours);
   z_ = b.choice.z_top;

@@ -144,6 +144,9 @@ class ThicknessSearch {
   Candidate evaluate(double t, bool strict, bool was_reading) const;
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
+  // Size the layer on z_. By ANSAS, sized again with WAS's reading where ANSAS's loops
+  // fail (size_layer_once's was_reading) when no thickness held, or when one held at
+  // under half the rough thickness; the sizing that holds (the thicker of two) stands.
   Built size_layer(bool strict);
   Built size_layer_once(bool strict, bool was_reading);
   Paths fill_enclosed_holes(const Paths& region, double z_top, bool top) const;

@@ -275,6 +275,24 @@ TEST(SliceCloud, ARandomlySampledBlockIsAFewThickLayers) {
   EXPECT_NEAR(r.stack.layers[base].z_top, 2.4, 0.1);  // the step's face is a cap
 }
 
+// By ANSAS too the block is a few thick layers, none of them specks. (The issue's
+// full-size block by ANSAS held at its base's first 0.068 mm, read as 933 specks — the
+// bottom face's cap cells, too sparse to close — and the search looked no further. Now a
+// layer that holds at under half the rough thickness is sized again with WAS's reading
+// where ANSAS's fails, and the thicker sizing stands: there 2 layers. This small block
+// does not need that rule; the full-size one is the bench's case, 30 s, too slow here.)
+TEST(SliceCloud, ARandomlySampledBlockByAnsasIsAFewThickLayersNotSpecks) {
+  SliceParams p = params(0.1, 0.05);
+  p.method = ContourMethod::ansas;
+  const SliceResult r = slice_cloud(random_block(5), p);
+  expect_sound(r, 0.1);
+  ASSERT_LE(r.stack.size(), 3u);
+  for (std::size_t k = 0; k < r.stack.size(); ++k) {
+    EXPECT_LE(r.stack.layers[k].contours.size(), 3u) << "layer " << k;
+    EXPECT_GE(r.stack.layers[k].z_top - r.stack.z_bottom(k), 0.1) << "layer " << k;
+  }
+}
+
 // Issue 9, open: on the scan-like cloud no thickness down to the minimum holds both
 // halves on many layers, so scan -> part fails there too (points beyond ε where those
 // layers are taken at the minimum). Disabled until it holds; run it with
