@@ -12,6 +12,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <atomic>
@@ -852,6 +853,25 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
       }
     }
   }
+  if (!lo.ok && p_.scan && judged.size() > 1) {
+    // No thickness held: the candidate that misses least stands, not merely the thinnest
+    // (on a sparse dome the thinnest's walls may be pieces, 0.5 mm off, where a thicker
+    // one misses by a hundredth). A judge stops at its first failure, which says nothing
+    // of how far the rest is off: each candidate is measured whole here, both halves
+    // (worst of the part's surface to the scan, and of the slab's points to the solid),
+    // only on layers that hold at no thickness. Ties keep the thinner.
+    double best = std::numeric_limits<double>::infinity();
+    const Candidate* pick = nullptr;
+    for (const auto& [z_top, c] : judged) {
+      const double b = exact_miss(c);
+      if (b < best) {
+        best = b;
+        pick = &c;
+      }
+    }
+    if (trace_ && pick) std::fprintf(stderr, "  no thickness holds: t=%.4f misses least, %.4f\n", pick->t, best);
+    if (pick && pick->z_top != lo.z_top) lo = *pick;
+  }
   push_layer(lo.z_top, lo.contours);
 
   out.part = lo.part;
@@ -868,6 +888,31 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
   last_thickness_ = out.z_top - out.z_bottom;
   pending_ = built.pending_out;
   return built;
+}
+
+double ThicknessSearch::exact_miss(const Candidate& c) const {
+  if (c.contours.empty() && !c.top) return std::numeric_limits<double>::infinity();  // no empty layer
+  PartSurfaceParams sp = report_surface_params(p_.tol);
+  sp.cap_cache = &cap_cache_;
+  static const Paths kNone;
+  const LayerSurfaceError part =
+      layer_surface_error(regions_.empty() ? kNone : regions_.back(), c.contours, z_, c.z_top, c.top, *p_.scan, sp);
+  const RegionIndex region(c.contours);
+  const LayeredSolid::ExtraLayer layer{c.z_top, &region};
+  const LayeredSolid::Horizon h{solid_.size(), c.top};
+  const IndexRange r = cloud_.range(z_, c.top ? std::max(c.z_top, cloud_.z_max()) : c.z_top, c.top);
+  const std::size_t n = r.size(), m = pending_.size();
+  const double points = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n + m, 1024), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& b, double worst) {
+        for (std::size_t j = b.begin(); j < b.end(); ++j) {
+          const std::size_t i = j < n ? r.begin + j : pending_[j - n];
+          worst = std::max(worst, solid_.distance(cloud_.xyz(i), h, 0.0, &layer));
+        }
+        return worst;
+      },
+      [](double a, double b) { return std::max(a, b); });
+  return std::max(points, part.all().worst);
 }
 
 void ThicknessSearch::push_layer(double z_top, const Paths& contours) {

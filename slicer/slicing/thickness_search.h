@@ -142,6 +142,10 @@ class ThicknessSearch {
   // Judge a candidate thickness for the layer on z_: const, so several run at once.
   // was_reading (ANSAS): where ANSAS's loops fail, read WAS's loops too, as WAS reads them (its own windows).
   Candidate evaluate(double t, bool strict, bool was_reading) const;
+  // How far a candidate misses, measured whole (not to its first failure): the worst of
+  // its own surface to the scan and of its slab's points (but those it may defer) to the
+  // solid, mm; +inf for an empty layer below the top.
+  double exact_miss(const Candidate& c) const;
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   // Size the layer on z_. By ANSAS, sized again with WAS's reading where ANSAS's loops
