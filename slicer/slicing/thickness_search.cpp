@@ -352,18 +352,21 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   };
   auto read_walls = [&](ContourMethod method, HalfSlabs& slab_out, Paths& walls_out, bool& fallback_out,
                         HalfSlabParams& hp_io) {
-    // The best attempt so far, kept only while none has held (the first usually does).
+    // An attempt kept while none has stood: the one that accounts for most of its
+    // points, and the covering one with the fewest fragments (while each has kFragments or
+    // more). The first attempt usually stands.
+    struct Reading {
+      HalfSlabs slab;
+      Paths walls;
+      bool fallback = false;
+      double below = 0.0, above = 0.0;  // the window the walls came from (the band reading's key)
+    };
+    auto keep = [&](const LayerContours& lc) {
+      return Reading{slab_out, walls_out, lc.fallback, hp_io.reach_below, hp_io.reach_above};
+    };
     double best_cover = -1.0;
-    HalfSlabs best_slab;
-    Paths best_walls;
-    bool best_fallback = false;
-    double best_below = 0.0, best_above = 0.0;
-    // The covering attempt with the fewest fragments, while each has kFragments or more.
     std::size_t broken_count = std::numeric_limits<std::size_t>::max();
-    HalfSlabs broken_slab;
-    Paths broken_walls;
-    bool broken_fallback = false;
-    double broken_below = 0.0, broken_above = 0.0;
+    Reading best, broken;
     for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
                             Attempt{1, 1, true}, Attempt{4, 1, true}}) {
       if (a.level && !has_level) break;
@@ -390,36 +393,20 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
         }
         if (nf < broken_count) {
           broken_count = nf;
-          broken_slab = slab_out;
-          broken_walls = walls_out;
-          broken_fallback = lc.fallback;
-          broken_below = hp_io.reach_below;
-          broken_above = hp_io.reach_above;
+          broken = keep(lc);
         }
-        continue;
-      }
-      if (cover > best_cover) {
+      } else if (cover > best_cover) {
         best_cover = cover;
-        best_slab = slab_out;
-        best_walls = walls_out;
-        best_fallback = lc.fallback;
-        best_below = hp_io.reach_below;
-        best_above = hp_io.reach_above;
+        best = keep(lc);
       }
     }
-    if (broken_count != std::numeric_limits<std::size_t>::max()) {  // a covering reading, if broken
-      slab_out = std::move(broken_slab);
-      walls_out = std::move(broken_walls);
-      fallback_out = broken_fallback;
-      hp_io.reach_below = broken_below;
-      hp_io.reach_above = broken_above;
-      return;
-    }
-    slab_out = std::move(best_slab);
-    walls_out = std::move(best_walls);
-    fallback_out = best_fallback;
-    hp_io.reach_below = best_below;  // the window the walls came from (the band reading's key)
-    hp_io.reach_above = best_above;
+    // A covering reading, if broken; else the one that covers most.
+    Reading& r = broken_count != std::numeric_limits<std::size_t>::max() ? broken : best;
+    slab_out = std::move(r.slab);
+    walls_out = std::move(r.walls);
+    fallback_out = r.fallback;
+    hp_io.reach_below = r.below;
+    hp_io.reach_above = r.above;
   };
   read_walls(p_.contour.method, slab, walls, c.wall_fallback, hp);
   c.points = slab.points;

@@ -143,8 +143,8 @@ class ThicknessSearch {
   // was_reading (ANSAS): where ANSAS's loops fail, read WAS's loops too, as WAS reads them (its own windows).
   Candidate evaluate(double t, bool strict, bool was_reading) const;
   // How far a candidate misses, measured whole (not to its first failure): the worst of
-  // its own surface to the scan and of its slab's points (but those it may defer) to the
-  // solid, mm; +inf for an empty layer below the top.
+  // its own surface to the scan and of its slab's points and those left to it from below
+  // to the solid, mm; +inf for an empty layer below the top.
   double exact_miss(const Candidate& c) const;
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
