@@ -850,7 +850,7 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
     double best = std::numeric_limits<double>::infinity();
     const Candidate* pick = nullptr;
     for (const auto& [z_top, c] : judged) {
-      const double b = exact_miss(c);
+      const double b = exact_miss(c, best);
       if (b < best) {
         best = b;
         pick = &c;
@@ -877,10 +877,14 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
   return built;
 }
 
-double ThicknessSearch::exact_miss(const Candidate& c) const {
+double ThicknessSearch::exact_miss(const Candidate& c, double bound) const {
   if (c.contours.empty() && !c.top) return std::numeric_limits<double>::infinity();  // no empty layer
   PartSurfaceParams sp = report_surface_params(p_.tol);
   sp.cap_cache = &cap_cache_;
+  if (std::isfinite(bound)) {  // stop at the first sample past the bound (sampled as the report samples)
+    sp.tol = std::max(bound, p_.tol);
+    sp.stop_at_first = true;
+  }
   static const Paths kNone;
   const LayerSurfaceError part =
       layer_surface_error(regions_.empty() ? kNone : regions_.back(), c.contours, z_, c.z_top, c.top, *p_.scan, sp);
@@ -889,10 +893,11 @@ double ThicknessSearch::exact_miss(const Candidate& c) const {
   const LayeredSolid::Horizon h{solid_.size(), c.top};
   const IndexRange r = cloud_.range(z_, c.top ? std::max(c.z_top, cloud_.z_max()) : c.z_top, c.top);
   const std::size_t n = r.size(), m = pending_.size();
+  if (part.all().worst > bound) return part.all().worst;
   const double points = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, n + m, 1024), 0.0,
       [&](const tbb::blocked_range<std::size_t>& b, double worst) {
-        for (std::size_t j = b.begin(); j < b.end(); ++j) {
+        for (std::size_t j = b.begin(); j < b.end() && !(worst > bound); ++j) {
           const std::size_t i = j < n ? r.begin + j : pending_[j - n];
           worst = std::max(worst, solid_.distance(cloud_.xyz(i), h, 0.0, &layer));
         }

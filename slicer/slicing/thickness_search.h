@@ -144,8 +144,9 @@ class ThicknessSearch {
   Candidate evaluate(double t, bool strict, bool was_reading) const;
   // How far a candidate misses, measured whole (not to its first failure): the worst of
   // its own surface to the scan and of its slab's points and those left to it from below
-  // to the solid, mm; +inf for an empty layer below the top.
-  double exact_miss(const Candidate& c) const;
+  // to the solid, mm; +inf for an empty layer below the top. Past `bound` it stops: then
+  // the figure is some distance over the bound, not the worst.
+  double exact_miss(const Candidate& c, double bound = std::numeric_limits<double>::infinity()) const;
   bool holds(double z_top, bool top, bool strict, const LayeredSolid::ExtraLayer& layer,
              std::vector<std::size_t>& pending, std::size_t& failed_at) const;
   // Size the layer on z_. By ANSAS, sized again with WAS's reading where ANSAS's loops
