@@ -33,8 +33,9 @@
 //  the search backtracks: the layer is re-sized strictly (no pending points), and if
 //  the next layer still fails at its bottom cap, thinner (×0.7, twice); if none of
 //  those helps, the first re-size stands.
-//  If no thickness down to the minimum holds, the minimum is taken and the layer is
-//  flagged (within_tol = false): the report shows it, nothing hides it.
+//  If no thickness down to the minimum holds, the candidate judged that misses least,
+//  measured whole (both halves; exact_miss), is taken, the thinnest on a tie, and the
+//  layer is flagged (within_tol = false): the report shows it, nothing hides it.
 //
 // Thickness limits: [min_layer, max_layer]; with a machine step, every layer top lies
 // on the grid z_platform + m·step. A candidate whose top lies within ε under the highest
