@@ -57,13 +57,24 @@ Paths region_difference(const Paths& a, const Paths& b) {
   return run(ClipperLib::ctDifference, a, b);
 }
 
-double mean_width_mm(const Path& loop) {
-  double perimeter = 0.0;
+double loop_length_mm(const Path& loop) {
+  double len = 0.0;
   for (std::size_t i = 0, n = loop.size(); i < n; ++i) {
     const Point2& a = loop[i];
     const Point2& b = loop[(i + 1) % n];
-    perimeter += std::hypot(to_mm(b.x - a.x), to_mm(b.y - a.y));
+    len += std::hypot(to_mm(b.x - a.x), to_mm(b.y - a.y));
   }
+  return len;
+}
+
+double loops_length_mm(const Paths& loops) {
+  double len = 0.0;
+  for (const Path& p : loops) len += loop_length_mm(p);
+  return len;
+}
+
+double mean_width_mm(const Path& loop) {
+  const double perimeter = loop_length_mm(loop);
   return perimeter > 0 ? 2.0 * std::fabs(signed_area_mm2(loop)) / perimeter : 0.0;
 }
 

@@ -18,6 +18,10 @@ Paths region_difference(const Paths& a, const Paths& b);  // a minus b
 // boolean results that merely touch. Used only where contour_problems() finds any.
 Paths separate_touching(const Paths& region, double delta_mm = 5e-4);
 
+// Length of a closed loop, mm (closed back to its first vertex); of several, their sum.
+double loop_length_mm(const Path& loop);
+double loops_length_mm(const Paths& loops);
+
 // A loop's mean width, 2·|area| / perimeter (mm): its width for a long thin strip, its
 // radius for a disc. 0 for a loop of no length.
 double mean_width_mm(const Path& loop);

@@ -26,17 +26,6 @@ Paths centre_pass(const Paths& piece) {
 
 }  // namespace
 
-double loops_length_mm(const Paths& loops) {
-  double len = 0.0;
-  for (const Path& p : loops)
-    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-      const Point2& a = p[i];
-      const Point2& b = p[(i + 1) % n];
-      len += std::hypot(to_mm(b.x - a.x), to_mm(b.y - a.y));
-    }
-  return len;
-}
-
 ContourPasses contour_passes(const Paths& region, const ScanSettings& s) {
   ContourPasses out;
   if (region.empty()) return out;

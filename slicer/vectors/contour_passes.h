@@ -39,7 +39,5 @@ struct ContourPasses {
 
 ContourPasses contour_passes(const Paths& region, const ScanSettings& settings);
 
-// Total length of closed loops, mm (each loop closed back to its first vertex).
-double loops_length_mm(const Paths& loops);
 
 }  // namespace cloudrp

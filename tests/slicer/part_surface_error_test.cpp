@@ -283,9 +283,12 @@ TEST(PartSurfaceError, KeptCapSamplesGiveTheSameFigures) {
   kept.cap_cache = &cache;
   const Paths ring{disc(kR), reversed(disc(2.0))};
   const Paths wider{disc(kR + 0.3), reversed(disc(2.0))}, filled{disc(kR)};
+  // Two planes through one cache: the bottom (z 0) and mid-height (z 2, no scan there),
+  // so a sample kept on one plane must not answer for the other.
+  for (const double z : {0.0, 2.0, 0.0})
   for (const Paths* region : {&ring, &wider, &filled, &ring}) {
-    const SurfacePatchError a = cap_error({}, *region, 0.0, scan, plain);
-    const SurfacePatchError b = cap_error({}, *region, 0.0, scan, kept);
+    const SurfacePatchError a = cap_error({}, *region, z, scan, plain);
+    const SurfacePatchError b = cap_error({}, *region, z, scan, kept);
     EXPECT_EQ(a.worst, b.worst);
     EXPECT_EQ(a.where, b.where);
     EXPECT_EQ(a.area, b.area);
