@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "slicer/geometry/distance_transform.h"
+#include "slicer/geometry/grid_components.h"
+#include "slicer/geometry/raster_region.h"
 #include "slicer/geometry/region_index.h"
 
 namespace cloudrp {
@@ -66,6 +69,58 @@ bool ColumnExtent::encloses(const Path& area, double z_bottom, double z_top, dou
     if (any) return false;
   }
   return false;
+}
+
+std::vector<Loop2d> ColumnExtent::shadow(double z, int close_cells) const {
+  if (nx_ == 0) return {};
+  // A margin of unmarked cells around the extent, so the closing and the trace see the
+  // region's outside.
+  const int m = std::max(close_cells, 0) + 2;
+  CellGrid g;
+  g.nx = nx_ + 2 * m;
+  g.ny = ny_ + 2 * m;
+  g.cell = cell_;
+  g.origin = origin_ - Eigen::Vector2d::Constant(m * cell_);
+  g.on.assign(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny), 0);
+  bool any = false;
+  const float zf = static_cast<float>(z);
+  for (int cy = 0; cy < ny_; ++cy)
+    for (int cx = 0; cx < nx_; ++cx)
+      if (hi_[static_cast<std::size_t>(cy) * nx_ + cx] >= zf) {
+        g.on[static_cast<std::size_t>(cy + m) * g.nx + (cx + m)] = 1;
+        any = true;
+      }
+  if (!any) return {};
+  // Closed by a disc (dilated, then eroded, through the exact distance transform): a
+  // square's closing squares the outline off at the outermost points, leaving steps a
+  // gap between them deep, and a step on a gentle slope is a cap far from the surface.
+  const double r2 = static_cast<double>(close_cells) * close_cells;
+  const std::vector<double> d_in = squared_distance_cells(g.on, g.nx, g.ny);
+  for (std::size_t k = 0; k < g.on.size(); ++k) g.on[k] = d_in[k] > r2 ? 1 : 0;  // outside the dilation
+  const std::vector<double> d_out = squared_distance_cells(g.on, g.nx, g.ny);
+  for (std::size_t k = 0; k < g.on.size(); ++k) g.on[k] = d_out[k] > r2 ? 1 : 0;
+  // Gaps of the sampling that the disc did not close (random sampling leaves an empty
+  // circle of some 4 spacings' radius among 10^5 points): holes no wider than a disc of
+  // twice the closing radius are filled. A hole the part has is wider, or it is below
+  // what the sampling resolves.
+  std::vector<int> label;
+  const int holes = label_grid_components(g.on, g.nx, g.ny, 0, false, label);
+  std::vector<std::size_t> count(static_cast<std::size_t>(holes), 0);
+  std::vector<std::uint8_t> border(static_cast<std::size_t>(holes), 0);
+  for (int y = 0; y < g.ny; ++y)
+    for (int x = 0; x < g.nx; ++x) {
+      const int l = label[static_cast<std::size_t>(y) * g.nx + x];
+      if (l < 0) continue;
+      ++count[static_cast<std::size_t>(l)];
+      if (x == 0 || y == 0 || x == g.nx - 1 || y == g.ny - 1) border[static_cast<std::size_t>(l)] = 1;
+    }
+  const double fill_cells = 3.14159265358979323846 * 4.0 * r2;
+  for (std::size_t k = 0; k < g.on.size(); ++k) {
+    const int l = label[k];
+    if (l >= 0 && !border[static_cast<std::size_t>(l)] && static_cast<double>(count[static_cast<std::size_t>(l)]) <= fill_cells)
+      g.on[k] = 1;
+  }
+  return trace_cells(std::move(g));
 }
 
 }  // namespace cloudrp

@@ -5,13 +5,15 @@
 // says whether the cloud has points both below z_bottom and above z_top in the columns
 // whose centres lie inside `area` (farther than `rim` from its boundary, when any do):
 // a region the slab's own points leave empty but the surface closes over from below and
-// above is inside the part, not a hole through it. Cell-level, so approximate to a cell.
-// Build O(P); immutable; thread-safe queries.
+// above is inside the part, not a hole through it. shadow(z, close_cells) is the region
+// of the columns with a point at or above z (below). Cell-level, so approximate to a
+// cell. Build O(P); immutable; thread-safe queries.
 #pragma once
 
 #include <Eigen/Core>
 #include <vector>
 
+#include "slicer/geometry/clean_contours.h"
 #include "slicer/geometry/coord.h"
 #include "slicer/slicing/z_sorted_cloud.h"
 
@@ -23,6 +25,16 @@ class ColumnExtent {
   ColumnExtent(const ZSortedCloud& cloud, double cell_mm);
 
   bool encloses(const Path& area, double z_bottom, double z_top, double rim) const;
+
+  // The shadow of the cloud above z: the columns holding a point at or above z, closed by
+  // a disc of `close_cells` cells (dilated, then eroded: exact Euclidean distances), with
+  // the holes no wider than a disc of twice that radius filled (gaps of the sampling), and
+  // traced, loops in mm. Where the part above z is nested (each cross-section above within
+  // the one below it: a dome, a pyramid, the upper half of a body without overhangs), this
+  // is the part's cross-section at z, to a cell and a point spacing: its boundary runs
+  // along the outermost points above z, up to a spacing inside the surface's crossing.
+  // A concave notch of the cross-section narrower than the disc is filled. O(cells).
+  std::vector<Loop2d> shadow(double z, int close_cells) const;
 
  private:
   Eigen::Vector2d origin_{0, 0};

@@ -87,7 +87,7 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
                              ? params.flat_nz
                              : std::clamp(1.0 / std::hypot(1.0, params.min_layer / params.tol), 0.9, params.level_nz);
   res.flat_nz = flat_nz;
-  std::vector<std::uint8_t> flat(sorted.size()), level(sorted.size());
+  std::vector<std::uint8_t> flat(sorted.size()), level(sorted.size()), gentle(sorted.size());
   std::vector<Eigen::Vector3f> sorted_normals(sorted.size());
   std::vector<float> sorted_variation(sorted.size()), sorted_tilt_sd(sorted.size());
   for (std::size_t i = 0; i < sorted.size(); ++i) {
@@ -97,6 +97,7 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
     const double nz = std::fabs(static_cast<double>(sorted_normals[i].z()));
     flat[i] = nz >= flat_nz ? 1 : 0;
     level[i] = nz >= params.level_nz ? 1 : 0;
+    gentle[i] = nz >= 0.5 ? 1 : 0;  // within 60° of level
   }
   const std::vector<Eigen::Vector2f> shift = slope_shift(sorted_normals, sorted_variation, 0.05, 0.3, 2.0, sorted_tilt_sd);
   res.times.sort_s = seconds_since(t0);
@@ -132,8 +133,15 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.scan = &scan;
   tp.slope_shift = shift;
   tp.level = level;
+  tp.gentle = gentle;
   tp.sliver_width = 0.5 * params.tol;
   tp.band_walls = true;
+  tp.shadow_reading = true;
+  // The shadow's closing: a disc of twice the caps' radius, 5.4 spacings. A rim of points
+  // above a gentle slab's mid-plane has gaps a few spacings wide, and the caps' radius
+  // left each a notch 0.3 mm deep: on a 25° slope, a cap 0.3 mm from the surface (a ball's
+  // crown at ε 0.15, a 0.05 mm slab).
+  tp.shadow_close_cells = 2 * tp.contour.cap_close_cells;
   // Through-holes: no point within 4 spacings of a column. With random sampling at
   // median spacing s (density ln 2 / (π s²)), a disc of radius 4s holds 11 points on
   // average; one face leaves it empty with probability e^-11 (2e-5 per cell).

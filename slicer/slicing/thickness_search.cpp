@@ -125,12 +125,14 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
   pending.clear();
   // A point fails, or is deferred to the next layer when only a cap on this layer's top
   // plane could hold it.
-  // A point the layer below left to this one is not passed on again: it lies below this
-  // layer's bottom plane, and a cap two planes up that holds it would leave the layer
-  // below it the one that cannot (the backtrack re-sizes that layer instead).
-  auto check = [&](std::size_t i, std::vector<std::size_t>& local, bool from_below) {
+  // A point the layer below left to this one is passed on again on the same terms: within
+  // ε under this layer's top plane, a cap there holds it as well as one on the plane
+  // below would (on a dome's crown, a point a few hundredths under its neighbours, whose
+  // column the next shadow covers: that plane's cap is 0.07 mm above it). The chain ends:
+  // each layer's top rises, and past ε above the point nothing defers it.
+  auto check = [&](std::size_t i, std::vector<std::size_t>& local) {
     if (solid_.distance(cloud_.xyz(i), h, tol, &layer) <= tol) return true;
-    if (may_defer && !from_below && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
+    if (may_defer && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
       local.push_back(i);
       return true;
     }
@@ -150,7 +152,7 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
                       for (std::size_t j = b.begin(); j < b.end(); ++j) {
                         if (j > first_failure.load(std::memory_order_relaxed)) return;
                         const std::size_t i = j < n ? r.end - 1 - j : pending_[j - n];
-                        if (!check(i, local, j >= n)) {
+                        if (!check(i, local)) {
                           std::size_t seen = first_failure.load(std::memory_order_relaxed);
                           while (j < seen && !first_failure.compare_exchange_weak(seen, j, std::memory_order_relaxed)) {
                           }
@@ -426,8 +428,46 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     if (p_.sliver_width > 0) out = drop_slivers(out, p_.sliver_width);
     return out;
   };
+  // The shadow of the cloud above the mid-plane (ColumnExtent::shadow), as a region.
+  auto shadow_region = [&] {
+    CleanContoursParams scp;
+    scp.min_area_mm2 = p_.contour.min_loop_area;
+    Paths shadow = clean_contours(columns_.shadow(0.5 * (z_ + zt), p_.shadow_close_cells), scp);
+    if (!through_holes_.empty()) shadow = region_difference(shadow, through_holes_);
+    if (p_.sliver_width > 0) shadow = drop_slivers(shadow, p_.sliver_width);
+    return shadow;
+  };
+  // Shadow first: a slab of mostly gentle points (80 % within 60° of level) whose shadow
+  // lies within the layer below grown by ε (under 1 % of its area outside): a dome, a
+  // crown, nested above. There a thin slab holds a ring of points one sparse row wide,
+  // which any walk breaks into pieces and chords or follows jagged by the noise; the
+  // shadow's boundary runs along the outermost points above the mid-plane, whatever the
+  // slab's own points. It is read as the whole region (the caps' demands would carve it
+  // by the slab's points). If it fails, the walls' reading is judged as a second reading
+  // (below), kept only if it holds; else the shadow's figures stand for this candidate
+  // (on the scan-like body, where both failed, the shadows' stack missed by 0.32 mm part
+  // -> scan, the walls' by 0.73 mm).
+  bool shadow_first = false;
+  Paths shadow;
+  auto area_mm2 = [](const Paths& rg) {
+    double a = 0;
+    for (const Path& l : rg) a += signed_area_mm2(l);
+    return a;
+  };
+  if (p_.scan && p_.shadow_reading && !p_.gentle.empty() && !regions_.empty()) {
+    const IndexRange r = cloud_.range(z_, zt, c.top);
+    std::size_t g = 0;
+    for (std::size_t i = r.begin; i < r.end; ++i) g += p_.gentle[i];
+    if (r.size() > 0 && g >= 0.8 * static_cast<double>(r.size())) {
+      shadow = shadow_region();
+      if (!shadow.empty()) {
+        const double out = area_mm2(region_difference(shadow, offset_region(regions_.back(), p_.tol)));
+        shadow_first = out <= 0.01 * area_mm2(shadow);
+      }
+    }
+  }
   CapDemands caps;
-  c.contours = region_from_walls(walls, &caps);
+  c.contours = shadow_first ? shadow : region_from_walls(walls, &caps);
   // A slab that holds points holds material: a layer left empty between two others
   // would leave a gap in the solid (a floating tip above it) even where every point is
   // near some cap. Only the top layer may end up empty (slice_cloud drops it).
@@ -540,6 +580,9 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     }
   };
   apply_moves();
+  if (trace_ && shadow_first)
+    std::fprintf(stderr, "    shadow first t=%.4f loops=%zu -> %s, misses %.4f\n", c.t, c.contours.size(),
+                 c.ok ? "holds" : "fails", miss);
   // Another reading of the slab's walls, judged with the same moves: it stands (walls,
   // caps, region) if it holds, else the first reading stands with its figures.
   auto second_reading = [&](Paths other_walls, const char* name) {
@@ -577,6 +620,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     failed_at = first_failed_at;
     return false;
   };
+  if (shadow_first && !c.ok) second_reading(walls, "walls");
   // The second reading of the same wall points (band_walls.h): the region their band
   // encloses, for a scan whose loops the ordering broke or rounded (a crease). Tried
   // where the layer is down to the minimum thickness (where the search would otherwise

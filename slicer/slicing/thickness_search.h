@@ -17,6 +17,11 @@
 //     against the scanned surface over the slab's height (wall_centring.h), and is
 //     judged again; if a wall still fails, the unmoved walls are moved as a whole toward
 //     the surface (ε/4, ε/2) and judged again.
+//     A slab of mostly gentle points (80 % within 60° of level) whose shadow — the
+//     columns with scanned surface above its mid-plane (ColumnExtent::shadow) — lies
+//     within the layer below grown by ε (the part above is nested: a dome, a crown) is
+//     read as that shadow first; if it fails, the walls' reading is judged as a second
+//     reading, kept only if it holds.
 //     Starting from the rough thickness (or the last layer's, if thicker), grow while
 //     the layer holds (×1.15 and ×1.4 first, then ×grow; when even the minimum fails, thicker slabs are probed ×4 apart,
 //     up to 4 rough thicknesses or 4ε: thinner is not always easier for the part's own
@@ -29,7 +34,9 @@
 //  Points of the candidate that miss ε only for want of a cap on its top plane, and lie
 //  within ε below it, are *pending*: whether the next layer leaves them under a cap
 //  (A_k XOR A_k+1) or near its wall is known only once the next layer is built, so the
-//  next layer's search must hold them too. If no thickness of the next layer can,
+//  next layer's search must hold them too, and may pass them on again on the same terms
+//  (within ε under its own top plane: a point on a dome's crown a few hundredths under
+//  its neighbours). If no thickness of the next layer can,
 //  the search backtracks: the layer is re-sized strictly (no pending points), and if
 //  the next layer still fails at its bottom cap, thinner (×0.7, twice); if none of
 //  those helps, the first re-size stands.
@@ -83,6 +90,9 @@ struct ThicknessSearchParams {
   double min_wall_coverage = 0.9;   // walls accounting for fewer of their points are traced again (wall_coverage.h)
   double sliver_width = 0.0;        // loops of mean width 2·area/perimeter under this go, mm
   bool band_walls = false;          // a failing candidate's walls read again by area (band_walls.h)
+  bool shadow_reading = false;      // a gentle slab under a nested part read first as the shadow
+                                    // of the cloud above its mid-plane (ColumnExtent::shadow)
+  int shadow_close_cells = 1;       // the shadow's closing, in cap cells (sampling gaps)
   double through_hole_reach = 0.0;  // > 0: regions cut back from the cloud's through-holes,
                                     // empty_columns(cloud, cap_cell, this) (empty_columns.h), mm
   std::span<const Eigen::Vector2f> slope_shift;  // per sorted index (slope_shift.h); may be empty
@@ -91,6 +101,9 @@ struct ThicknessSearchParams {
   // the mask took for caps: a belly, a low dome), they are traced again with this one,
   // which leaves only level faces to the caps.
   std::span<const std::uint8_t> level;
+  // Per sorted index (may be empty): the surface is gentle, within 60° of level. A slab of
+  // mostly gentle points under a nested part (shadow_reading) is read as its shadow first.
+  std::span<const std::uint8_t> gentle;
 };
 
 struct LayerChoice {

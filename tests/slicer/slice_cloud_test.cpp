@@ -293,6 +293,30 @@ TEST(SliceCloud, ARandomlySampledBlockByAnsasIsAFewThickLayersNotSpecks) {
   }
 }
 
+// A ball (radius 10 mm) open 3 mm below its equator, sampled at random as a scanner
+// would (30 points per mm², σ 0.02 mm): its crown is a gentle dome, where a 0.05 mm slab
+// holds a single sparse row of points. Read by its walls alone, the crown's layers missed
+// both ways (0.26 mm scan -> part, 0.37 mm part -> scan at ε 0.15); read as the shadow of
+// the cloud above each mid-plane (ColumnExtent::shadow), they hold.
+TEST(SliceCloud, ABallsCrownSampledAtRandomHoldsBothWays) {
+  test::Rng rng(3);
+  const double radius = 10.0, cut = -3.0, per_mm2 = 30.0, sigma = 0.02;
+  const int n = static_cast<int>(2 * test::kPi * radius * (radius - cut) * per_mm2);
+  std::vector<Eigen::Vector3d> v;
+  for (int i = 0; i < n; ++i) {
+    const double z = rng.range(cut, radius), a = rng.range(0, 2 * test::kPi);
+    const double rho = std::sqrt(radius * radius - z * z);
+    v.emplace_back(rho * std::cos(a) + sigma * rng.normal(), rho * std::sin(a) + sigma * rng.normal(),
+                   z - cut + sigma * rng.normal());
+  }
+  PointCloud c;
+  c.points.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) c.points.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  const SliceResult r = slice_cloud(c, params(0.15, 0.05));
+  expect_sound(r, 0.15);
+  for (std::size_t k = 0; k < r.stack.size(); ++k) EXPECT_EQ(r.stack.layers[k].contours.size(), 1u) << "layer " << k;
+}
+
 // Issue 9, open: on the scan-like cloud no thickness down to the minimum holds both
 // halves on many layers, so scan -> part fails there too (points beyond ε where those
 // layers are taken at the minimum). Disabled until it holds; run it with
