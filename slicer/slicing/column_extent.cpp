@@ -71,7 +71,7 @@ bool ColumnExtent::encloses(const Path& area, double z_bottom, double z_top, dou
   return false;
 }
 
-std::vector<Loop2d> ColumnExtent::shadow(double z, int close_cells) const {
+std::vector<Loop2d> ColumnExtent::shadow(double z, int close_cells, Side side) const {
   if (nx_ == 0) return {};
   // A margin of unmarked cells around the extent, so the closing and the trace see the
   // region's outside.
@@ -86,7 +86,8 @@ std::vector<Loop2d> ColumnExtent::shadow(double z, int close_cells) const {
   const float zf = static_cast<float>(z);
   for (int cy = 0; cy < ny_; ++cy)
     for (int cx = 0; cx < nx_; ++cx)
-      if (hi_[static_cast<std::size_t>(cy) * nx_ + cx] >= zf) {
+      if (side == Side::above ? hi_[static_cast<std::size_t>(cy) * nx_ + cx] >= zf
+                              : lo_[static_cast<std::size_t>(cy) * nx_ + cx] <= zf) {
         g.on[static_cast<std::size_t>(cy + m) * g.nx + (cx + m)] = 1;
         any = true;
       }
@@ -117,7 +118,8 @@ std::vector<Loop2d> ColumnExtent::shadow(double z, int close_cells) const {
   const double fill_cells = 3.14159265358979323846 * 4.0 * r2;
   for (std::size_t k = 0; k < g.on.size(); ++k) {
     const int l = label[k];
-    if (l >= 0 && !border[static_cast<std::size_t>(l)] && static_cast<double>(count[static_cast<std::size_t>(l)]) <= fill_cells)
+    if (l >= 0 && !border[static_cast<std::size_t>(l)] &&
+        (side == Side::below || static_cast<double>(count[static_cast<std::size_t>(l)]) <= fill_cells))
       g.on[k] = 1;
   }
   return trace_cells(std::move(g));

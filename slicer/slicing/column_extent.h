@@ -34,7 +34,12 @@ class ColumnExtent {
   // is the part's cross-section at z, to a cell and a point spacing: its boundary runs
   // along the outermost points above z, up to a spacing inside the surface's crossing.
   // A concave notch of the cross-section narrower than the disc is filled. O(cells).
-  std::vector<Loop2d> shadow(double z, int close_cells) const;
+  // Side::below: the columns holding a point at or below z, every hole filled — the
+  // underside of a body open at the bottom (its bottom never scanned), whose lower
+  // cross-sections lie within the upper ones: the projection of its surface below z is
+  // the ring of its side, around the cross-section at z.
+  enum class Side { above, below };
+  std::vector<Loop2d> shadow(double z, int close_cells, Side side = Side::above) const;
 
  private:
   Eigen::Vector2d origin_{0, 0};

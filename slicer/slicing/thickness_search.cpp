@@ -429,17 +429,18 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     return out;
   };
   // The shadow of the cloud above the mid-plane (ColumnExtent::shadow), as a region.
-  auto shadow_region = [&] {
+  auto shadow_region = [&](ColumnExtent::Side side) {
     CleanContoursParams scp;
     scp.min_area_mm2 = p_.contour.min_loop_area;
-    Paths shadow = clean_contours(columns_.shadow(0.5 * (z_ + zt), p_.shadow_close_cells), scp);
+    Paths shadow = clean_contours(columns_.shadow(0.5 * (z_ + zt), p_.shadow_close_cells, side), scp);
     if (!through_holes_.empty()) shadow = region_difference(shadow, through_holes_);
     if (p_.sliver_width > 0) shadow = drop_slivers(shadow, p_.sliver_width);
     return shadow;
   };
   // Shadow first: a slab of mostly gentle points (80 % within 60° of level) whose shadow
   // lies within the layer below grown by ε (under 1 % of its area outside): a dome, a
-  // crown, nested above. There a thin slab holds a ring of points one sparse row wide,
+  // crown, nested above; or else whose shadow below holds the layer below (within ε, the
+  // same 1 %): an underside, the body widening upwards, its bottom open. There a thin slab holds a ring of points one sparse row wide,
   // which any walk breaks into pieces and chords or follows jagged by the noise; the
   // shadow's boundary runs along the outermost points above the mid-plane, whatever the
   // slab's own points. It is read as the whole region (the caps' demands would carve it
@@ -459,10 +460,18 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     std::size_t g = 0;
     for (std::size_t i = r.begin; i < r.end; ++i) g += p_.gentle[i];
     if (r.size() > 0 && g >= 0.8 * static_cast<double>(r.size())) {
-      shadow = shadow_region();
+      shadow = shadow_region(ColumnExtent::Side::above);
       if (!shadow.empty()) {
         const double out = area_mm2(region_difference(shadow, offset_region(regions_.back(), p_.tol)));
         shadow_first = out <= 0.01 * area_mm2(shadow);
+      }
+      if (!shadow_first && !regions_.back().empty()) {
+        // An underside (the body widens upwards here): the shadow below, which holds the
+        // layer below.
+        shadow = shadow_region(ColumnExtent::Side::below);
+        const double below = area_mm2(regions_.back());
+        const double out = area_mm2(region_difference(regions_.back(), offset_region(shadow, p_.tol)));
+        shadow_first = !shadow.empty() && out <= 0.01 * below;
       }
     }
   }

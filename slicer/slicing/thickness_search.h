@@ -20,8 +20,9 @@
 //     A slab of mostly gentle points (80 % within 60° of level) whose shadow — the
 //     columns with scanned surface above its mid-plane (ColumnExtent::shadow) — lies
 //     within the layer below grown by ε (the part above is nested: a dome, a crown) is
-//     read as that shadow first; if it fails, the walls' reading is judged as a second
-//     reading, kept only if it holds.
+//     read as that shadow first — or, an underside widening upwards, as the shadow of the
+//     cloud below the mid-plane with its holes filled, where that holds the layer below;
+//     if it fails, the walls' reading is judged as a second reading, kept only if it holds.
 //     Starting from the rough thickness (or the last layer's, if thicker), grow while
 //     the layer holds (×1.15 and ×1.4 first, then ×grow; when even the minimum fails, thicker slabs are probed ×4 apart,
 //     up to 4 rough thicknesses or 4ε: thinner is not always easier for the part's own

@@ -1,7 +1,8 @@
-// column_extent (slicer/slicing/column_extent.h): the shadow of a cloud above a height,
-// built from real shapes sampled at random — a ball's crown (its shadow is the disc of its
-// cross-section, no pinhole, a round outline), a torus's upper half (an annulus: its hole
-// stays a hole) — and the enclosure test that fills a dome's hollow middle.
+// column_extent (slicer/slicing/column_extent.h): the shadow of a cloud above (or below)
+// a height, built from real shapes sampled at random — a ball's crown (its shadow is the
+// disc of its cross-section, no pinhole, a round outline), a torus's upper half (an
+// annulus: its hole stays a hole), a ball's underside open at the bottom (the ring of its
+// side, filled: the disc).
 #include "slicer/slicing/column_extent.h"
 
 #include <gtest/gtest.h>
@@ -91,6 +92,24 @@ TEST(ColumnExtent, ATorussShadowKeepsItsHole) {
   EXPECT_TRUE(region.contains({big, 0.0}));
   EXPECT_FALSE(region.contains({big - w - 0.3, 0.0}));
   EXPECT_FALSE(region.contains({big + w + 0.3, 0.0}));
+}
+
+TEST(ColumnExtent, AnUndersidesShadowBelowIsItsCrossSectionFilled) {
+  // A ball open 3 mm below its equator (its bottom never scanned): below z = -1 only the
+  // ring of its side was seen, radii 9.54 to 9.95; the cross-section there is the disc.
+  Rng rng(6);
+  const ZSortedCloud cloud(to_cloud(ball(10.0, -3.0, kDensity, kSigma, rng)));
+  const ColumnExtent columns(cloud, kCell);
+  const Paths shadow = clean_contours(columns.shadow(-1.0, kClose, ColumnExtent::Side::below));
+  ASSERT_EQ(shadow.size(), 1u);
+  const RegionIndex region(shadow);
+  EXPECT_TRUE(region.contains({0.0, 0.0}));
+  const double rho = std::sqrt(100.0 - 1.0);
+  EXPECT_NEAR(area_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15);
+  // Above the equator the side below z is the whole lower half: the disc of the equator.
+  const Paths above_equator = clean_contours(columns.shadow(5.0, kClose, ColumnExtent::Side::below));
+  ASSERT_EQ(above_equator.size(), 1u);
+  EXPECT_NEAR(area_mm2(above_equator), kPi * 100.0, 2 * kPi * 10.0 * 0.15);
 }
 
 TEST(ColumnExtent, NoPointAboveGivesNoShadow) {
