@@ -17,7 +17,7 @@
 //     against the scanned surface over the slab's height (wall_centring.h), and is
 //     judged again; if a wall still fails, the unmoved walls are moved as a whole toward
 //     the surface (ε/4, ε/2) and judged again.
-//     A slab of mostly gentle points (80 % within 60° of level) whose shadow — the
+//     A slab no thicker than ε of mostly gentle points (80 % within 60° of level) whose shadow — the
 //     columns with scanned surface above its mid-plane (ColumnExtent::shadow) — lies
 //     within the layer below grown by ε (the part above is nested: a dome, a crown) is
 //     read as that shadow first — or, an underside widening upwards, as the shadow of the
