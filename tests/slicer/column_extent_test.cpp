@@ -12,31 +12,14 @@
 
 #include "slicer/geometry/region_index.h"
 #include "tests/support/brute_force_geometry.h"
+#include "tests/support/sampled_shapes.h"
 
 namespace cloudrp {
 namespace {
 
 using test::kPi;
 using test::Rng;
-
-CloudPoints to_cloud(const std::vector<Eigen::Vector3d>& v) {
-  CloudPoints c(static_cast<Eigen::Index>(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
-  return c;
-}
-
-// A sphere of radius r about the origin, sampled uniformly by area above z_cut (open
-// below it), `per_mm2` random points per mm², Gaussian noise σ on each coordinate.
-std::vector<Eigen::Vector3d> ball(double r, double z_cut, double per_mm2, double sigma, Rng& rng) {
-  std::vector<Eigen::Vector3d> v;
-  const int n = static_cast<int>(2 * kPi * r * (r - z_cut) * per_mm2);
-  for (int i = 0; i < n; ++i) {
-    const double z = rng.range(z_cut, r), a = rng.range(0, 2 * kPi), rho = std::sqrt(r * r - z * z);
-    v.emplace_back(rho * std::cos(a) + sigma * rng.normal(), rho * std::sin(a) + sigma * rng.normal(),
-                   z + sigma * rng.normal());
-  }
-  return v;
-}
+using test::to_cloud;
 
 // Scan density of the scan-like body: 30 points per mm² (spacing ~0.1 mm), σ 0.02 mm;
 // the slicer's cap cell at ε 0.15 and its closing, 2.7 spacings.
@@ -51,7 +34,7 @@ double area_mm2(const Paths& rg) {
 
 TEST(ColumnExtent, ABallsShadowIsItsCrossSectionWithoutPinholes) {
   Rng rng(3);
-  const ZSortedCloud cloud(to_cloud(ball(10.0, -3.0, kDensity, kSigma, rng)));
+  const ZSortedCloud cloud(to_cloud(test::random_ball(10.0, -3.0, kDensity, kSigma, rng)));
   const ColumnExtent columns(cloud, kCell);
   for (const double z : {2.0, 6.0, 9.0, 9.6}) {
     const Paths shadow = clean_contours(columns.shadow(z, kClose));
@@ -98,7 +81,7 @@ TEST(ColumnExtent, AnUndersidesShadowBelowIsItsCrossSectionFilled) {
   // A ball open 3 mm below its equator (its bottom never scanned): below z = -1 only the
   // ring of its side was seen, radii 9.54 to 9.95; the cross-section there is the disc.
   Rng rng(6);
-  const ZSortedCloud cloud(to_cloud(ball(10.0, -3.0, kDensity, kSigma, rng)));
+  const ZSortedCloud cloud(to_cloud(test::random_ball(10.0, -3.0, kDensity, kSigma, rng)));
   const ColumnExtent columns(cloud, kCell);
   const Paths shadow = clean_contours(columns.shadow(-1.0, kClose, ColumnExtent::Side::below));
   ASSERT_EQ(shadow.size(), 1u);
@@ -114,7 +97,7 @@ TEST(ColumnExtent, AnUndersidesShadowBelowIsItsCrossSectionFilled) {
 
 TEST(ColumnExtent, NoPointAboveGivesNoShadow) {
   Rng rng(5);
-  const ZSortedCloud cloud(to_cloud(ball(5.0, 0.0, kDensity, 0.0, rng)));
+  const ZSortedCloud cloud(to_cloud(test::random_ball(5.0, 0.0, kDensity, 0.0, rng)));
   const ColumnExtent columns(cloud, kCell);
   EXPECT_TRUE(columns.shadow(5.5, kClose).empty());
   EXPECT_TRUE(ColumnExtent().shadow(0.0, kClose).empty());

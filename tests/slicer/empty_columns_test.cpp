@@ -11,18 +11,14 @@
 
 #include "slicer/geometry/region_index.h"
 #include "tests/support/brute_force_geometry.h"
+#include "tests/support/sampled_shapes.h"
 
 namespace cloudrp {
 namespace {
 
 using test::kPi;
 using test::Rng;
-
-CloudPoints to_cloud(const std::vector<Eigen::Vector3d>& v) {
-  CloudPoints c(static_cast<Eigen::Index>(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
-  return c;
-}
+using test::to_cloud;
 
 // A wall of radius r over z in [0, h], `per_mm2` random points per mm².
 void wall(std::vector<Eigen::Vector3d>& v, double r, double h, double per_mm2, Rng& rng) {

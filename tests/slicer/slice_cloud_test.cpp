@@ -19,6 +19,7 @@
 #include "slicer/geometry/region_index.h"
 #include "slicer/synth/synth_shape.h"
 #include "tests/support/brute_force_geometry.h"
+#include "tests/support/sampled_shapes.h"
 
 namespace cloudrp {
 namespace {
@@ -300,18 +301,9 @@ TEST(SliceCloud, ARandomlySampledBlockByAnsasIsAFewThickLayersNotSpecks) {
 // the cloud above each mid-plane (ColumnExtent::shadow), they hold.
 TEST(SliceCloud, ABallsCrownSampledAtRandomHoldsBothWays) {
   test::Rng rng(3);
-  const double radius = 10.0, cut = -3.0, per_mm2 = 30.0, sigma = 0.02;
-  const int n = static_cast<int>(2 * test::kPi * radius * (radius - cut) * per_mm2);
-  std::vector<Eigen::Vector3d> v;
-  for (int i = 0; i < n; ++i) {
-    const double z = rng.range(cut, radius), a = rng.range(0, 2 * test::kPi);
-    const double rho = std::sqrt(radius * radius - z * z);
-    v.emplace_back(rho * std::cos(a) + sigma * rng.normal(), rho * std::sin(a) + sigma * rng.normal(),
-                   z - cut + sigma * rng.normal());
-  }
   PointCloud c;
-  c.points.resize(static_cast<Eigen::Index>(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) c.points.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  c.points = test::to_cloud(test::random_ball(10.0, -3.0, 30.0, 0.02, rng));
+  c.points.col(2).array() += 3.0;  // the cut on the platform
   const SliceResult r = slice_cloud(c, params(0.15, 0.05));
   expect_sound(r, 0.15);
   for (std::size_t k = 0; k < r.stack.size(); ++k) EXPECT_EQ(r.stack.layers[k].contours.size(), 1u) << "layer " << k;
