@@ -125,14 +125,14 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
   pending.clear();
   // A point fails, or is deferred to the next layer when only a cap on this layer's top
   // plane could hold it.
-  // A point the layer below left to this one is passed on again on the same terms: within
-  // ε under this layer's top plane, a cap there holds it as well as one on the plane
-  // below would (on a dome's crown, a point a few hundredths under its neighbours, whose
-  // column the next shadow covers: that plane's cap is 0.07 mm above it). The chain ends:
-  // each layer's top rises, and past ε above the point nothing defers it.
-  auto check = [&](std::size_t i, std::vector<std::size_t>& local) {
+  // A point the layer below left to this one is not passed on again: it lies below this
+  // layer's bottom plane, and a cap two planes up that holds it would leave the layer
+  // below it the one that cannot (the backtrack re-sizes that layer instead). (Passing
+  // it on within ε under this top, tried at stop 18, left 32 of the ANSAS cow's points
+  // beyond ε; with the shadow reading the scan-like body did not need it.)
+  auto check = [&](std::size_t i, std::vector<std::size_t>& local, bool from_below) {
     if (solid_.distance(cloud_.xyz(i), h, tol, &layer) <= tol) return true;
-    if (may_defer && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
+    if (may_defer && !from_below && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
       local.push_back(i);
       return true;
     }
@@ -152,7 +152,7 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
                       for (std::size_t j = b.begin(); j < b.end(); ++j) {
                         if (j > first_failure.load(std::memory_order_relaxed)) return;
                         const std::size_t i = j < n ? r.end - 1 - j : pending_[j - n];
-                        if (!check(i, local)) {
+                        if (!check(i, local, j >= n)) {
                           std::size_t seen = first_failure.load(std::memory_order_relaxed);
                           while (j < seen && !first_failure.compare_exchange_weak(seen, j, std::memory_order_relaxed)) {
                           }

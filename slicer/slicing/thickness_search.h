@@ -35,9 +35,7 @@
 //  Points of the candidate that miss ε only for want of a cap on its top plane, and lie
 //  within ε below it, are *pending*: whether the next layer leaves them under a cap
 //  (A_k XOR A_k+1) or near its wall is known only once the next layer is built, so the
-//  next layer's search must hold them too, and may pass them on again on the same terms
-//  (within ε under its own top plane: a point on a dome's crown a few hundredths under
-//  its neighbours). If no thickness of the next layer can,
+//  next layer's search must hold them too. If no thickness of the next layer can,
 //  the search backtracks: the layer is re-sized strictly (no pending points), and if
 //  the next layer still fails at its bottom cap, thinner (×0.7, twice); if none of
 //  those helps, the first re-size stands.
