@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "slicer/geometry/distance_transform.h"
 #include "slicer/geometry/grid_components.h"
@@ -115,7 +116,7 @@ std::vector<Loop2d> ColumnExtent::shadow(double z, int close_cells, Side side) c
       ++count[static_cast<std::size_t>(l)];
       if (x == 0 || y == 0 || x == g.nx - 1 || y == g.ny - 1) border[static_cast<std::size_t>(l)] = 1;
     }
-  const double fill_cells = 3.14159265358979323846 * 4.0 * r2;
+  const double fill_cells = std::numbers::pi * 4.0 * r2;
   for (std::size_t k = 0; k < g.on.size(); ++k) {
     const int l = label[k];
     if (l >= 0 && !border[static_cast<std::size_t>(l)] &&

@@ -440,17 +440,17 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // Shadow first: a slab of mostly gentle points (80 % within 60° of level) whose shadow
   // lies within the layer below grown by ε (under 1 % of its area outside): a dome, a
   // crown, nested above; or else whose shadow below holds the layer below (within ε, the
-  // same 1 %): an underside, the body widening upwards, its bottom open. Only for
-  // candidates no thicker than ε: a thicker slab's band of points is rows wide, which the
-  // walls read (on the cow, ε 0.7 and layers of 1–2 mm, the shadow held 15 of 112 times
-  // and cost 2 s of 16.6). There a thin slab holds a ring of points one sparse row wide,
-  // which any walk breaks into pieces and chords or follows jagged by the noise; the
-  // shadow's boundary runs along the outermost points above the mid-plane, whatever the
-  // slab's own points. It is read as the whole region (the caps' demands would carve it
-  // by the slab's points). If it fails, the walls' reading is judged as a second reading
-  // (below), kept only if it holds; else the shadow's figures stand for this candidate
-  // (on the scan-like body, where both failed, the shadows' stack missed by 0.32 mm part
-  // -> scan, the walls' by 0.73 mm).
+  // same 1 %): an underside, the body widening upwards, its bottom open. There a thin
+  // slab holds a ring of points one sparse row wide, which any walk breaks into pieces
+  // and chords or follows jagged by the noise; the shadow's boundary runs along the
+  // outermost points past the mid-plane, whatever the slab's own points. It is read as
+  // the whole region (the caps' demands would carve it by the slab's points). If it
+  // fails, the walls' reading is judged as a second reading (below), kept only if it
+  // holds; else the shadow's figures stand for this candidate (on the scan-like body,
+  // where both failed, the shadows' stack missed by 0.32 mm part -> scan, the walls' by
+  // 0.73 mm). Only for candidates no thicker than ε: a thicker slab's band of points is
+  // rows wide, which the walls read (on the cow, ε 0.7 and layers of 1–2 mm, the shadow
+  // held 15 of 112 times and cost 2 s of 16.6).
   bool shadow_first = false;
   Paths shadow;
   auto area_mm2 = [](const Paths& rg) {

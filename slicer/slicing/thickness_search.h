@@ -17,12 +17,13 @@
 //     against the scanned surface over the slab's height (wall_centring.h), and is
 //     judged again; if a wall still fails, the unmoved walls are moved as a whole toward
 //     the surface (ε/4, ε/2) and judged again.
-//     A slab no thicker than ε of mostly gentle points (80 % within 60° of level) whose shadow — the
-//     columns with scanned surface above its mid-plane (ColumnExtent::shadow) — lies
-//     within the layer below grown by ε (the part above is nested: a dome, a crown) is
-//     read as that shadow first — or, an underside widening upwards, as the shadow of the
-//     cloud below the mid-plane with its holes filled, where that holds the layer below;
-//     if it fails, the walls' reading is judged as a second reading, kept only if it holds.
+//     A slab no thicker than ε of mostly gentle points (80 % within 60° of level) whose
+//     shadow — the columns with scanned surface above its mid-plane
+//     (ColumnExtent::shadow) — lies within the layer below grown by ε (the part above is
+//     nested: a dome, a crown) is read as that shadow first; an underside widening
+//     upwards, as the shadow of the cloud below the mid-plane with its holes filled,
+//     where that holds the layer below. If it fails, the walls' reading is judged as a
+//     second reading, kept only if it holds.
 //     Starting from the rough thickness (or the last layer's, if thicker), grow while
 //     the layer holds (×1.15 and ×1.4 first, then ×grow; when even the minimum fails, thicker slabs are probed ×4 apart,
 //     up to 4 rough thicknesses or 4ε: thinner is not always easier for the part's own
