@@ -73,6 +73,12 @@ double loops_length_mm(const Paths& loops) {
   return len;
 }
 
+double region_area_mm2(const Paths& region) {
+  double a = 0.0;
+  for (const Path& p : region) a += signed_area_mm2(p);
+  return a;
+}
+
 double mean_width_mm(const Path& loop) {
   const double perimeter = loop_length_mm(loop);
   return perimeter > 0 ? 2.0 * std::fabs(signed_area_mm2(loop)) / perimeter : 0.0;

@@ -22,6 +22,9 @@ Paths separate_touching(const Paths& region, double delta_mm = 5e-4);
 double loop_length_mm(const Path& loop);
 double loops_length_mm(const Paths& loops);
 
+// A region's area, mm²: the loops' signed areas summed (holes, clockwise, subtract).
+double region_area_mm2(const Paths& region);
+
 // A loop's mean width, 2·|area| / perimeter (mm): its width for a long thin strip, its
 // radius for a disc. 0 for a loop of no length.
 double mean_width_mm(const Path& loop);

@@ -17,12 +17,6 @@ namespace {
 
 constexpr int kNone = -1;
 
-double material_area(const Paths& region) {
-  double a = 0.0;
-  for (const Path& p : region) a += signed_area_mm2(p);
-  return a;
-}
-
 // A grid of cells over the wall points (ε/4, at most ~4M cells, as raster_region), the
 // cells holding a point as seeds.
 class BandGrid {
@@ -221,7 +215,7 @@ Paths band_walls(const std::vector<Eigen::Vector2d>& fit, const BandWallsParams&
   for (double radius = r0; radius <= r_max * (1 + 1e-9); radius *= 2.0) {
     const int r = std::max(1, static_cast<int>(std::lround(radius / grid.cell())));
     Paths material = material_at_radius(grid, r, p.tol);
-    const bool has_material = material_area(material) > p.tol * p.tol;
+    const bool has_material = region_area_mm2(material) > p.tol * p.tol;
     if (has_material && material.size() > best.size()) best = std::move(material);
     if (found) break;
     found = has_material;

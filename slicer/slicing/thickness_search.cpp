@@ -453,11 +453,6 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // held 15 of 112 times and cost 2 s of 16.6).
   bool shadow_first = false;
   Paths shadow;
-  auto area_mm2 = [](const Paths& rg) {
-    double a = 0;
-    for (const Path& l : rg) a += signed_area_mm2(l);
-    return a;
-  };
   if (p_.scan && p_.shadow_reading && !p_.gentle.empty() && !regions_.empty() && c.t <= p_.tol) {
     const IndexRange r = cloud_.range(z_, zt, c.top);
     std::size_t g = 0;
@@ -465,15 +460,15 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     if (r.size() > 0 && g >= 0.8 * static_cast<double>(r.size())) {
       shadow = shadow_region(ColumnExtent::Side::above);
       if (!shadow.empty()) {
-        const double out = area_mm2(region_difference(shadow, offset_region(regions_.back(), p_.tol)));
-        shadow_first = out <= 0.01 * area_mm2(shadow);
+        const double out = region_area_mm2(region_difference(shadow, offset_region(regions_.back(), p_.tol)));
+        shadow_first = out <= 0.01 * region_area_mm2(shadow);
       }
       if (!shadow_first && !regions_.back().empty()) {
         // An underside (the body widens upwards here): the shadow below, which holds the
         // layer below.
         shadow = shadow_region(ColumnExtent::Side::below);
-        const double below = area_mm2(regions_.back());
-        const double out = area_mm2(region_difference(regions_.back(), offset_region(shadow, p_.tol)));
+        const double below = region_area_mm2(regions_.back());
+        const double out = region_area_mm2(region_difference(regions_.back(), offset_region(shadow, p_.tol)));
         shadow_first = !shadow.empty() && out <= 0.01 * below;
       }
     }

@@ -12,8 +12,7 @@ constexpr double kSliverMm = 1e-3;  // thinner residue is rounding of two offset
 
 // A thin piece's centre pass: the piece shrunk to a thin loop along its middle.
 Paths centre_pass(const Paths& piece) {
-  double area = 0.0;
-  for (const Path& p : piece) area += signed_area_mm2(p);
+  const double area = region_area_mm2(piece);
   const double perimeter = loops_length_mm(piece);
   if (!(area > 0.0) || !(perimeter > 0.0)) return {};
   const double width = 2.0 * area / perimeter;
@@ -50,7 +49,7 @@ ContourPasses contour_passes(const Paths& region, const ScanSettings& s) {
     Paths c = centre_pass(piece);
     if (c.empty()) {
       ++out.lost_pieces;
-      for (const Path& q : piece) out.lost_area_mm2 += signed_area_mm2(q);
+      out.lost_area_mm2 += region_area_mm2(piece);
       continue;
     }
     ++out.thin_pieces;

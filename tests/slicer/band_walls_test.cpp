@@ -47,12 +47,6 @@ std::vector<Eigen::Vector2d> circle(Eigen::Vector2d c, double r, int n) {
   return v;
 }
 
-double area_mm2(const Paths& region) {
-  double a = 0;
-  for (const Path& p : region) a += signed_area_mm2(p);
-  return a;
-}
-
 // Distance from q to the nearest edge of the region's boundary, mm.
 double distance_to_boundary(const Paths& region, const Eigen::Vector2d& q) {
   double best = INFINITY;
@@ -81,7 +75,7 @@ TEST(BandWalls, APlateWithAHoleFromSparseNoisyWallPointsKeepsItsHoleAndItsCorner
   const Paths region = band_walls(pts, {kTol});
   ASSERT_EQ(region.size(), 2u);
   EXPECT_TRUE(contour_problems(region, 1).empty());
-  EXPECT_NEAR(area_mm2(region), 1200.0 - kPi * 36.0, 0.1 * 170.0);  // within 0.1 mm over the walls' length
+  EXPECT_NEAR(test::signed_area_sum_mm2(region), 1200.0 - kPi * 36.0, 0.1 * 170.0);  // within 0.1 mm over the walls' length
   for (const Eigen::Vector2d& corner : outer) EXPECT_LT(distance_to_boundary(region, corner), 0.5 * kTol);
   for (const Eigen::Vector2d& q : hole) EXPECT_LT(distance_to_boundary(region, q), kTol);
 }
@@ -99,7 +93,7 @@ TEST(BandWalls, ARotatedSquareKeepsItsSampledCorners) {
   pts.insert(pts.end(), sq.begin(), sq.end());
   const Paths region = band_walls(pts, {kTol});
   ASSERT_EQ(region.size(), 1u);
-  EXPECT_NEAR(area_mm2(region), 100.0, 0.1 * 40.0);
+  EXPECT_NEAR(test::signed_area_sum_mm2(region), 100.0, 0.1 * 40.0);
   for (const Eigen::Vector2d& corner : sq) EXPECT_LT(distance_to_boundary(region, corner), 0.5 * kTol);
 }
 
@@ -112,7 +106,7 @@ TEST(BandWalls, AThinSlabsFewPointsStillGiveThePlateAndItsHole) {
   pts.insert(pts.end(), hole_pts.begin(), hole_pts.end());
   const Paths region = band_walls(pts, {kTol});
   ASSERT_EQ(region.size(), 2u);
-  EXPECT_NEAR(area_mm2(region), 1200.0 - kPi * 36.0, 0.1 * 170.0);
+  EXPECT_NEAR(test::signed_area_sum_mm2(region), 1200.0 - kPi * 36.0, 0.1 * 170.0);
 }
 
 TEST(BandWalls, TwoBodiesAMillimetreApartStayTwo) {
@@ -122,7 +116,7 @@ TEST(BandWalls, TwoBodiesAMillimetreApartStayTwo) {
   pts.insert(pts.end(), right.begin(), right.end());
   const Paths region = band_walls(pts, {kTol});
   ASSERT_EQ(region.size(), 2u);
-  EXPECT_NEAR(area_mm2(region), 50.0, 0.1 * 40.0);
+  EXPECT_NEAR(test::signed_area_sum_mm2(region), 50.0, 0.1 * 40.0);
 }
 
 TEST(BandWalls, AnOpenBandEnclosesNothing) {

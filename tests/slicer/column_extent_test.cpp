@@ -26,12 +26,6 @@ using test::to_cloud;
 constexpr double kDensity = 30.0, kSigma = 0.02, kCell = 0.075;
 constexpr int kClose = 7;
 
-double area_mm2(const Paths& rg) {
-  double a = 0;
-  for (const Path& p : rg) a += signed_area_mm2(p);
-  return a;
-}
-
 TEST(ColumnExtent, ABallsShadowIsItsCrossSectionWithoutPinholes) {
   Rng rng(3);
   const ZSortedCloud cloud(to_cloud(test::random_ball(10.0, -3.0, kDensity, kSigma, rng)));
@@ -48,7 +42,7 @@ TEST(ColumnExtent, ABallsShadowIsItsCrossSectionWithoutPinholes) {
       EXPECT_LE(d, rho + kCell + 4 * kSigma) << "z " << z;  // a cell and the noise
       EXPECT_GE(d, rho - 0.35) << "z " << z;
     }
-    EXPECT_NEAR(area_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15) << "z " << z;
+    EXPECT_NEAR(test::signed_area_sum_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15) << "z " << z;
   }
 }
 
@@ -88,11 +82,11 @@ TEST(ColumnExtent, AnUndersidesShadowBelowIsItsCrossSectionFilled) {
   const RegionIndex region(shadow);
   EXPECT_TRUE(region.contains({0.0, 0.0}));
   const double rho = std::sqrt(100.0 - 1.0);
-  EXPECT_NEAR(area_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15);
+  EXPECT_NEAR(test::signed_area_sum_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15);
   // Above the equator the side below z is the whole lower half: the disc of the equator.
   const Paths above_equator = clean_contours(columns.shadow(5.0, kClose, ColumnExtent::Side::below));
   ASSERT_EQ(above_equator.size(), 1u);
-  EXPECT_NEAR(area_mm2(above_equator), kPi * 100.0, 2 * kPi * 10.0 * 0.15);
+  EXPECT_NEAR(test::signed_area_sum_mm2(above_equator), kPi * 100.0, 2 * kPi * 10.0 * 0.15);
 }
 
 TEST(ColumnExtent, NoPointAboveGivesNoShadow) {

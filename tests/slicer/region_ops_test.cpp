@@ -230,6 +230,13 @@ TEST(RegionOps, MeanWidthIsAStripsWidthAndADiscsRadius) {
   EXPECT_EQ(mean_width_mm(Path{}), 0.0);
 }
 
+TEST(RegionOps, AreaSubtractsTheHoles) {
+  // A square of side 20 with a square hole of side 4 (clockwise), and a disjoint square.
+  const Paths region{square_path(0, 0, 10), test::reversed(square_path(0, 0, 2)), square_path(30, 0, 1)};
+  EXPECT_NEAR(region_area_mm2(region), 400.0 - 16.0 + 4.0, 1e-9);
+  EXPECT_EQ(region_area_mm2(Paths{}), 0.0);
+}
+
 TEST(SortContours, OrdersByLowestLeftVertexWhateverTheInputOrder) {
   Paths c{rect_path(5, 0, 6, 1), rect_path(0, 3, 1, 4), rect_path(0, -2, 1, -1), rect_path(-3, 9, -2, 10),
           Path{to_point(2, 5), to_point(0, 3.5), to_point(3, 6)}};
