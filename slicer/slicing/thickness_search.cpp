@@ -734,6 +734,185 @@ ThicknessSearch::Built ThicknessSearch::size_layer(bool strict) {
   return b;
 }
 
+// One layer's candidates while it is sized. A candidate is a pure function of its top
+// while the layer is sized (the stack below, its pending points and `strict` stay put),
+// and the phases ask for the same top more than once (the start at the minimum, then
+// "the minimum" again; a step grid that rounds two thicknesses to one top): each top is
+// judged once. Candidates are judged two at a time, in parallel: the same two whatever
+// the thread count, so the result does not depend on it.
+class ThicknessSearch::Sizing {
+ public:
+  Sizing(const ThicknessSearch& search, bool strict, bool was_reading)
+      : s_(search), strict_(strict), was_reading_(was_reading) {}
+
+  Candidate one(double t) {
+    auto it = known(t);
+    if (it == judged_.end()) {
+      ++evals_;
+      Candidate c = s_.evaluate(t, strict_, was_reading_);
+      it = judged_.emplace(c.z_top, std::move(c)).first;
+    }
+    return it->second;
+  }
+  std::pair<Candidate, Candidate> two(double ta, double tb) {
+    if (known(ta) != judged_.end() || known(tb) != judged_.end() ||
+        s_.candidate_top(ta).first == s_.candidate_top(tb).first)
+      return {one(ta), one(tb)};
+    evals_ += 2;
+    std::pair<Candidate, Candidate> r;
+    tbb::parallel_invoke([&] { r.first = s_.evaluate(ta, strict_, was_reading_); },
+                         [&] { r.second = s_.evaluate(tb, strict_, was_reading_); });
+    judged_.emplace(r.first.z_top, r.first);
+    judged_.emplace(r.second.z_top, r.second);
+    return r;
+  }
+  const std::map<double, Candidate>& judged() const { return judged_; }
+  std::size_t evaluations() const { return evals_; }
+
+ private:
+  std::map<double, Candidate>::iterator known(double t) { return judged_.find(s_.candidate_top(t).first); }
+
+  const ThicknessSearch& s_;
+  const bool strict_, was_reading_;
+  std::map<double, Candidate> judged_;  // by top, mm
+  std::size_t evals_ = 0;
+};
+
+ThicknessSearch::Bracket ThicknessSearch::start_bracket(Sizing& sizing, double t_first, double t_rough,
+                                                        double t_far, double t_cap, double remaining) const {
+  Bracket br;
+  Candidate& lo = br.lo;
+  double& hi = br.hi;
+  // A sparse scan's far thickness (rough_thickness) first, beside the start: where it
+  // holds, it is grown from.
+  if (t_far > t_first * (1.0 + p_.precision)) {
+    auto [far, first] = sizing.two(t_far, t_first);
+    if (far.ok) lo = std::move(far);
+  }
+  if (!lo.ok && t_first > t_rough * (1.0 + p_.precision)) {
+    auto [first, rough] = sizing.two(t_first, t_rough);
+    if (first.ok) {
+      lo = std::move(first);
+    } else {
+      hi = first.t;
+      lo = std::move(rough);
+      if (!lo.ok) hi = lo.t;
+    }
+  } else if (!lo.ok) {
+    lo = sizing.one(t_first);
+    if (!lo.ok) hi = lo.t;
+  }
+  if (lo.ok) return br;
+  // Even the start failed: try the minimum and, near the top, the top layer's own cap,
+  // which may hold what no thinner layer can. Near: within the reach of the probes
+  // below — 4 rough thicknesses or 4ε, whichever is more. (A slab thicker than that
+  // fails the band test several times over: its walls cannot hold. Judging the whole
+  // rest of a large part as one layer, on every layer that fails, was a third of the
+  // search's time on the cow.)
+  const double reach = std::min(t_cap, std::max(4.0 * t_rough, 4.0 * p_.tol));
+  const bool try_top = remaining <= std::min(p_.max_layer, reach);
+  auto [thin, whole] = sizing.two(p_.min_layer, try_top ? remaining : p_.min_layer);
+  if (thin.ok || !try_top || !whole.ok || !whole.top) {
+    lo = std::move(thin);
+  } else {
+    lo = std::move(whole);
+    hi = -1;
+  }
+  // Neither: thinner is not always easier once the part's own surface is judged (a
+  // face horizontal within noise is split by a thin slab's mid-plane; a thicker slab
+  // puts it clearly on one side). Probe thicker slabs, ×4 apart, up to the reach; the
+  // first that holds is grown and bracketed from as usual.
+  if (!lo.ok && 4.0 * p_.min_layer >= reach && reach > p_.min_layer * (1.0 + p_.precision)) {
+    // The reach is under the first probe (a backtrack's cap): the reach itself.
+    Candidate r = sizing.one(reach);
+    if (r.ok) lo = std::move(r);
+  }
+  if (!lo.ok) {
+    for (double t = 4.0 * p_.min_layer; t < reach; t *= 16.0) {
+      auto [a, b] = sizing.two(t, std::min(reach, 4.0 * t));
+      if (a.ok) {
+        hi = b.ok ? -1 : b.t;
+        lo = std::move(b.ok ? b : a);
+        break;
+      }
+      if (b.ok) {
+        lo = std::move(b);
+        hi = -1;
+        break;
+      }
+    }
+  }
+  return br;
+}
+
+void ThicknessSearch::grow(Sizing& sizing, Bracket& br, double t_max) const {
+  // Two steps at a time. The first pair stays near the start (×1.15, ×1.4): the start
+  // is the last layer's thickness or the rough one, and a layer is most often within a
+  // few tens of percent of it (on the cow, 14 layers in 15), so the bracket is narrow
+  // from the first round; past it, ×grow.
+  Candidate& lo = br.lo;
+  auto next = [&](double t, double f) { return std::min(t_max, std::max(t * f, t + p_.min_layer)); };
+  bool near_start = true;
+  while (!lo.top && lo.t < t_max - 1e-12) {
+    const double ta = next(lo.t, near_start ? 1.15 : p_.grow);
+    const double tb = near_start ? next(lo.t, 1.4) : next(ta, p_.grow);
+    near_start = false;
+    auto [a, b] = sizing.two(ta, tb);
+    if (!a.ok) {
+      br.hi = a.t;
+      return;
+    }
+    if (a.t <= lo.t) return;  // the step grid allows nothing thicker
+    lo = std::move(a);
+    if (lo.top || lo.t >= t_max - 1e-12) return;
+    if (!b.ok) {
+      br.hi = b.t;
+      return;
+    }
+    if (b.t <= lo.t) return;
+    lo = std::move(b);
+  }
+}
+
+void ThicknessSearch::narrow(Sizing& sizing, Bracket& br) const {
+  // Shrink the bracket [lo, hi) by three each round: two candidates at its thirds, down
+  // to the step or the relative precision.
+  const double resolution = std::max(p_.step, 1e-4);
+  while (br.hi - br.lo.t > std::max(resolution, p_.precision * br.lo.t)) {
+    const double w = br.hi - br.lo.t;
+    auto [a, b] = sizing.two(br.lo.t + w / 3.0, br.lo.t + 2.0 * w / 3.0);
+    if (a.t <= br.lo.t + 1e-12 || b.t >= br.hi - 1e-12) return;
+    if (!a.ok) {
+      br.hi = a.t;
+    } else if (!b.ok) {
+      br.lo = std::move(a);
+      br.hi = b.t;
+    } else {
+      br.lo = std::move(b);
+    }
+  }
+}
+
+void ThicknessSearch::least_miss(const Sizing& sizing, Candidate& lo) const {
+  // No thickness held: the candidate that misses least stands, not merely the thinnest
+  // (on a sparse dome the thinnest's walls may be pieces, 0.5 mm off, where a thicker
+  // one misses by a hundredth). A judge stops at its first failure, which says nothing
+  // of how far the rest is off: each candidate is measured whole here, both halves
+  // (worst of the part's surface to the scan, and of the slab's points to the solid),
+  // only on layers that hold at no thickness. Ties keep the thinner.
+  double best = std::numeric_limits<double>::infinity();
+  const Candidate* pick = nullptr;
+  for (const auto& [z_top, c] : sizing.judged()) {
+    const double b = exact_miss(c, best);
+    if (b < best) {
+      best = b;
+      pick = &c;
+    }
+  }
+  if (trace_ && pick) std::fprintf(stderr, "  no thickness holds: t=%.4f misses least, %.4f\n", pick->t, best);
+  if (pick && pick->z_top != lo.z_top) lo = *pick;
+}
+
 ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_reading) {
   Built built;
   LayerChoice& out = built.choice;
@@ -750,173 +929,23 @@ ThicknessSearch::Built ThicknessSearch::size_layer_once(bool strict, bool was_re
   const double t_rough = rough_thickness(t_cap, &t_far);
   out.rough_thickness = t_rough;
   if (trace_) std::fprintf(stderr, "  layer zb=%.4f rough %.4f far %.4f last %.4f\n", z_, t_rough, t_far, last_thickness_);
-  std::size_t evals = 0;
-  // A candidate is a pure function of its top while this layer is sized (the stack below,
-  // its pending points and `strict` stay put), and the steps below ask for the same top
-  // more than once (the start at the minimum, then "the minimum" again; a step grid that
-  // rounds two thicknesses to one top): each top is judged once.
-  std::map<double, Candidate> judged;
-  auto known = [&](double t) { return judged.find(candidate_top(t).first); };
-  // Candidates are judged two at a time, in parallel: the same two whatever the thread
-  // count, so the result does not depend on it.
-  auto eval1 = [&](double t) {
-    auto it = known(t);
-    if (it == judged.end()) {
-      ++evals;
-      Candidate c = evaluate(t, strict, was_reading);
-      it = judged.emplace(c.z_top, std::move(c)).first;
-    }
-    return it->second;
-  };
-  auto eval2 = [&](double ta, double tb) {
-    if (known(ta) != judged.end() || known(tb) != judged.end() ||
-        candidate_top(ta).first == candidate_top(tb).first)
-      return std::pair<Candidate, Candidate>{eval1(ta), eval1(tb)};
-    evals += 2;
-    std::pair<Candidate, Candidate> r;
-    tbb::parallel_invoke([&] { r.first = evaluate(ta, strict, was_reading); },
-                         [&] { r.second = evaluate(tb, strict, was_reading); });
-    judged.emplace(r.first.z_top, r.first);
-    judged.emplace(r.second.z_top, r.second);
-    return r;
-  };
-
+  Sizing sizing(*this, strict, was_reading);
   // Start from the rough thickness and the last layer's (the thicker one first):
   // neighbouring layers of a smooth surface are alike, and the rough estimate (a 2D
   // band criterion) is blind to the slack the true 3D measure leaves.
   const double t_first = std::min(t_cap, std::max(t_rough, last_thickness_));
-  Candidate lo;
-  double hi = -1;  // thinnest thickness known to fail; < 0: none
-  // A sparse scan's far thickness (rough_thickness) first, beside the start: where it
-  // holds, it is grown from.
-  if (t_far > t_first * (1.0 + p_.precision)) {
-    auto [far, first] = eval2(t_far, t_first);
-    if (far.ok) lo = std::move(far);
-  }
-  if (!lo.ok && t_first > t_rough * (1.0 + p_.precision)) {
-    auto [first, rough] = eval2(t_first, t_rough);
-    if (first.ok) {
-      lo = std::move(first);
-    } else {
-      hi = first.t;
-      lo = std::move(rough);
-      if (!lo.ok) hi = lo.t;
-    }
-  } else if (!lo.ok) {
-    lo = eval1(t_first);
-    if (!lo.ok) hi = lo.t;
-  }
-  if (!lo.ok) {
-    // Even the start failed: try the minimum and, near the top, the top layer's own cap,
-    // which may hold what no thinner layer can. Near: within the reach of the probes
-    // below — 4 rough thicknesses or 4ε, whichever is more. (A slab thicker than that
-    // fails the band test several times over: its walls cannot hold. Judging the whole
-    // rest of a large part as one layer, on every layer that fails, was a third of the
-    // search's time on the cow.)
-    const double reach = std::min(t_cap, std::max(4.0 * t_rough, 4.0 * p_.tol));
-    const bool try_top = remaining <= std::min(p_.max_layer, reach);
-    auto [thin, whole] = eval2(p_.min_layer, try_top ? remaining : p_.min_layer);
-    if (thin.ok || !try_top || !whole.ok || !whole.top) {
-      lo = std::move(thin);
-    } else {
-      lo = std::move(whole);
-      hi = -1;
-    }
-    // Neither: thinner is not always easier once the part's own surface is judged (a
-    // face horizontal within noise is split by a thin slab's mid-plane; a thicker slab
-    // puts it clearly on one side). Probe thicker slabs, ×4 apart, up to the reach; the
-    // first that holds is grown and bracketed from as usual.
-    if (!lo.ok && 4.0 * p_.min_layer >= reach && reach > p_.min_layer * (1.0 + p_.precision)) {
-      // The reach is under the first probe (a backtrack's cap): the reach itself.
-      Candidate r = eval1(reach);
-      if (r.ok) lo = std::move(r);
-    }
-    if (!lo.ok) {
-      for (double t = 4.0 * p_.min_layer; t < reach; t *= 16.0) {
-        auto [a, b] = eval2(t, std::min(reach, 4.0 * t));
-        if (a.ok) {
-          hi = b.ok ? -1 : b.t;
-          lo = std::move(b.ok ? b : a);
-          break;
-        }
-        if (b.ok) {
-          lo = std::move(b);
-          hi = -1;
-          break;
-        }
-      }
-    }
-  }
-  if (lo.ok && hi < 0) {
-    // Grow: two steps at a time. The first pair stays near the start (×1.15, ×1.4): the
-    // start is the last layer's thickness or the rough one, and a layer is most often
-    // within a few tens of percent of it (on the cow, 14 layers in 15), so the bracket
-    // is narrow from the first round; past it, ×grow.
-    auto next = [&](double t, double f) { return std::min(t_max, std::max(t * f, t + p_.min_layer)); };
-    bool near_start = true;
-    while (!lo.top && lo.t < t_max - 1e-12) {
-      const double ta = next(lo.t, near_start ? 1.15 : p_.grow);
-      const double tb = near_start ? next(lo.t, 1.4) : next(ta, p_.grow);
-      near_start = false;
-      auto [a, b] = eval2(ta, tb);
-      if (!a.ok) {
-        hi = a.t;
-        break;
-      }
-      if (a.t <= lo.t) break;  // the step grid allows nothing thicker
-      lo = std::move(a);
-      if (lo.top || lo.t >= t_max - 1e-12) break;
-      if (!b.ok) {
-        hi = b.t;
-        break;
-      }
-      if (b.t <= lo.t) break;
-      lo = std::move(b);
-    }
-  }
-  if (lo.ok && hi > 0) {
-    // Shrink the bracket [lo, hi) by three each round: two candidates at its thirds.
-    const double resolution = std::max(p_.step, 1e-4);
-    while (hi - lo.t > std::max(resolution, p_.precision * lo.t)) {
-      const double w = hi - lo.t;
-      auto [a, b] = eval2(lo.t + w / 3.0, lo.t + 2.0 * w / 3.0);
-      if (a.t <= lo.t + 1e-12 || b.t >= hi - 1e-12) break;
-      if (!a.ok) {
-        hi = a.t;
-      } else if (!b.ok) {
-        lo = std::move(a);
-        hi = b.t;
-      } else {
-        lo = std::move(b);
-      }
-    }
-  }
-  if (!lo.ok && p_.scan && judged.size() > 1) {
-    // No thickness held: the candidate that misses least stands, not merely the thinnest
-    // (on a sparse dome the thinnest's walls may be pieces, 0.5 mm off, where a thicker
-    // one misses by a hundredth). A judge stops at its first failure, which says nothing
-    // of how far the rest is off: each candidate is measured whole here, both halves
-    // (worst of the part's surface to the scan, and of the slab's points to the solid),
-    // only on layers that hold at no thickness. Ties keep the thinner.
-    double best = std::numeric_limits<double>::infinity();
-    const Candidate* pick = nullptr;
-    for (const auto& [z_top, c] : judged) {
-      const double b = exact_miss(c, best);
-      if (b < best) {
-        best = b;
-        pick = &c;
-      }
-    }
-    if (trace_ && pick) std::fprintf(stderr, "  no thickness holds: t=%.4f misses least, %.4f\n", pick->t, best);
-    if (pick && pick->z_top != lo.z_top) lo = *pick;
-  }
+  Bracket br = start_bracket(sizing, t_first, t_rough, t_far, t_cap, remaining);
+  if (br.lo.ok && br.hi < 0) grow(sizing, br, t_max);
+  if (br.lo.ok && br.hi > 0) narrow(sizing, br);
+  if (!br.lo.ok && p_.scan && sizing.judged().size() > 1) least_miss(sizing, br.lo);
+  Candidate& lo = br.lo;
   push_layer(lo.z_top, lo.contours);
 
   out.part = lo.part;
   out.z_top = lo.z_top;
   out.contours = std::move(lo.contours);
   out.points = lo.points;
-  out.candidates = evals;
+  out.candidates = sizing.evaluations();
   out.within_tol = lo.ok;
   out.wall_fallback = lo.wall_fallback;
   out.top = lo.top || lo.z_top >= zmax;

@@ -167,7 +167,20 @@ class ThicknessSearch {
   // fail (size_layer_once's was_reading) when no thickness held, or when one held at
   // under half the rough thickness; the sizing that holds (the thicker of two) stands.
   Built size_layer(bool strict);
+  // One sizing, in four phases: the start (a candidate that holds, and the thinnest
+  // known to fail), growth while it holds, the narrowing of the bracket between them,
+  // and, where nothing held, the candidate that misses least.
   Built size_layer_once(bool strict, bool was_reading);
+  class Sizing;  // the candidates of the layer being sized, each judged once
+  struct Bracket {
+    Candidate lo;     // the thickest known to hold (or, failing, the one that stands)
+    double hi = -1;   // the thinnest thickness known to fail, mm; < 0: none
+  };
+  Bracket start_bracket(Sizing& sizing, double t_first, double t_rough, double t_far, double t_cap,
+                        double remaining) const;
+  void grow(Sizing& sizing, Bracket& br, double t_max) const;
+  void narrow(Sizing& sizing, Bracket& br) const;
+  void least_miss(const Sizing& sizing, Candidate& lo) const;
   Paths fill_enclosed_holes(const Paths& region, double z_top, bool top) const;
   void push_layer(double z_top, const Paths& contours);
   void pop_layer();
@@ -184,9 +197,9 @@ class ThicknessSearch {
   double last_thickness_ = 0.0;         // of the layer sized last (warm start), mm
   double t_limit_ = std::numeric_limits<double>::infinity();  // a backtrack's cap on the next size_layer, mm
   LayeredSolid solid_;
-  std::vector<Paths> regions_;
+  std::vector<Paths> regions_;          // the contours of solid_'s layers (caps need them)
   Paths through_holes_;                 // empty_columns(): no material there in any layer
-  ColumnExtent columns_;                // lowest and highest point per column (holes)          // the contours of solid_'s layers (caps need them)
+  ColumnExtent columns_;                // lowest and highest point per column (holes)
   bool trace_ = false;                  // CLOUDRP_TRACE_SEARCH: one line per candidate on stderr
   // The band reading of a slab's walls (band_walls.h), by slab and fit window, mm: a
   // pure function of them, asked again for the same candidate by the narrowing and the
