@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -12,8 +13,33 @@
 namespace cloudrp::ansas {
 namespace {
 
-constexpr int kMaxSamples = 256;
-constexpr int kSpacingNeighbour = 10;
+// The estimates (ansas_params.h, "Derivation") and their factors, with their reasons.
+constexpr int kMaxSamples = 256;       // evenly strided points the estimates look at
+constexpr int kSpacingNeighbour = 10;  // the k of the spacing's k-th neighbour distance
+// The spacing's first guess: a band of n points along a bounding diagonal d has about
+// d / n between them; 4× that, and a grid of 4× the guess, find 10 neighbours at once.
+constexpr double kSpacingGuess = 4.0, kSpacingGrid = 4.0;
+constexpr int kMaxWidenings = 40;      // the search radius doubles up to this many times
+// A band's half-width from the RMS residual of a uniform band: sqrt(3) (squared here).
+constexpr double kUniformBandVariance = 3.0;
+constexpr std::size_t kMinFitPoints = 6;  // a quadratic's 3 unknowns, twice over
+// Noise: fitted first within max(3 sp, 1.5 eps); again at 3 w when the band is wider.
+constexpr double kFitSpacings = 3.0, kFitTolerances = 1.5, kRefitWidths = 3.0;
+// R0 = max(2.5 w, 2.5 sp, min(2 eps, 15 sp)): a few eps, never a blob of noise.
+constexpr double kRadiusWidths = 2.5, kRadiusSpacings = 2.5, kRadiusTolerances = 2.0, kRadiusMaxSpacings = 15.0;
+// min_points = clamp(R0 / sp, 5, 30): about half the points a circle of R0 holds.
+constexpr int kMinPointsLow = 5, kMinPointsHigh = 30;
+// R_min = min(R0, max(2.5 w, 2 sp)): the smallest admissible neighbourhood.
+constexpr double kMinRadiusWidths = 2.5, kMinRadiusSpacings = 2.0;
+constexpr double kMaxRadiusDiagonal = 0.5;  // R_max: half the bounding diagonal
+constexpr double kLinkSpacings = 4.0;       // link distance: max(R0, 4 sp)
+// Degenerate input (no spacing found): any scale works; a tenth of eps.
+constexpr double kFallbackSpacingTolerances = 0.1;
+// The sagitta's budget b = max(0.85 eps - w, 0.2 eps); an arc of sagitta s about its TLS
+// line has variance 4 s²/45: lambda2_low = w²/3 + b²/5 (sagitta 1.5 b), lambda2_high =
+// w²/3 + b²/20 (half that sagitta: room to grow).
+constexpr double kBudgetTolerances = 0.85, kMinBudgetTolerances = 0.2;
+constexpr double kLowSagittaDivisor = 5.0, kHighSagittaDivisor = 20.0;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -42,15 +68,15 @@ double estimate_spacing(const std::vector<Vec2>& pts) {
   if (n < 2) return 0.0;
   const double diag = bbox_diagonal(pts);
   if (!(diag > 0.0)) return 0.0;
-  const double guess = 4.0 * diag / static_cast<double>(n);
-  const PointGrid grid(pts, guess * 4.0);
+  const double guess = kSpacingGuess * diag / static_cast<double>(n);
+  const PointGrid grid(pts, guess * kSpacingGrid);
   const int k = std::min<int>(kSpacingNeighbour, static_cast<int>(n) - 1);
   std::vector<double> rk;
   std::vector<int> idx;
   std::vector<double> d;
   for (std::size_t s = 0; s < n; s += sample_stride(n)) {
     double r = guess;
-    for (int tries = 0; tries < 40; ++tries, r *= 2.0) {
+    for (int tries = 0; tries < kMaxWidenings; ++tries, r *= 2.0) {
       idx.clear();
       grid.for_each_any(pts[s], r, [&](int i) { idx.push_back(i); });
       if (static_cast<int>(idx.size()) > k) break;
@@ -82,14 +108,14 @@ double AnsasResolved::rho_high_at(double lambda1) const {
 
 double estimate_band_half_width(const std::vector<Vec2>& pts, double r) {
   const std::size_t n = pts.size();
-  if (n < 6 || !(r > 0.0)) return 0.0;
+  if (n < kMinFitPoints || !(r > 0.0)) return 0.0;
   const PointGrid grid(pts, r);
   std::vector<double> h;
   std::vector<int> idx;
   for (std::size_t s = 0; s < n; s += sample_stride(n)) {
     idx.clear();
     grid.for_each_any(pts[s], r, [&](int i) { idx.push_back(i); });
-    if (idx.size() < 6) continue;
+    if (idx.size() < kMinFitPoints) continue;
     const Linearity lin = linearity(pts, idx);
     const Vec2 t = lin.direction, nrm(-t.y(), t.x());
     // Least squares v = a + b u + c u^2 in the principal frame, u scaled to [-1, 1].
@@ -111,7 +137,7 @@ double estimate_band_half_width(const std::vector<Vec2>& pts, double r) {
       ss += res * res;
     }
     const double dof = static_cast<double>(idx.size()) - 3.0;
-    h.push_back(std::sqrt(3.0 * ss / dof));
+    h.push_back(std::sqrt(kUniformBandVariance * ss / dof));
   }
   return median(std::move(h));
 }
@@ -143,31 +169,32 @@ AnsasResolved resolve_ansas_params(const std::vector<Vec2>& pts, double epsilon,
   AnsasResolved r;
   r.epsilon = epsilon;
   r.spacing = spacing > 0.0 ? spacing : estimate_spacing(pts);
-  if (!(r.spacing > 0.0)) r.spacing = epsilon * 0.1;  // degenerate input: any scale works
+  if (!(r.spacing > 0.0)) r.spacing = epsilon * kFallbackSpacingTolerances;
   const double sp = r.spacing;
   if (p.noise_half_width) {
     r.noise_half_width = *p.noise_half_width;
   } else {
     // A second pass only if the band is wider than the first fit radius can see.
-    const double r0 = std::max(3.0 * sp, 1.5 * epsilon);
+    const double r0 = std::max(kFitSpacings * sp, kFitTolerances * epsilon);
     const double w0 = estimate_band_half_width(pts, r0);
-    r.noise_half_width = 3.0 * w0 > r0 ? estimate_band_half_width(pts, 3.0 * w0) : w0;
+    r.noise_half_width = kRefitWidths * w0 > r0 ? estimate_band_half_width(pts, kRefitWidths * w0) : w0;
   }
   const double w = r.noise_half_width;
   r.initial_radius = p.initial_radius ? *p.initial_radius
-                                      : std::max({2.5 * w, 2.5 * sp, std::min(2.0 * epsilon, 15.0 * sp)});
+                                      : std::max({kRadiusWidths * w, kRadiusSpacings * sp,
+                                                  std::min(kRadiusTolerances * epsilon, kRadiusMaxSpacings * sp)});
   r.min_points = p.min_points ? *p.min_points
-                              : std::clamp(static_cast<int>(r.initial_radius / sp), 5, 30);
+                              : std::clamp(static_cast<int>(r.initial_radius / sp), kMinPointsLow, kMinPointsHigh);
   r.min_radius = p.min_radius ? *p.min_radius
-                              : std::min(r.initial_radius, std::max(2.5 * w, 2.0 * sp));
-  r.max_radius = p.max_radius ? *p.max_radius : std::max(0.5 * bbox_diagonal(pts), r.initial_radius);
+                              : std::min(r.initial_radius, std::max(kMinRadiusWidths * w, kMinRadiusSpacings * sp));
+  r.max_radius = p.max_radius ? *p.max_radius : std::max(kMaxRadiusDiagonal * bbox_diagonal(pts), r.initial_radius);
   r.min_radius = std::min(r.min_radius, r.initial_radius);
   r.max_radius = std::max(r.max_radius, r.initial_radius);
   r.radius_increment = p.radius_increment ? *p.radius_increment : 0.0;
-  r.link_distance = p.link_distance ? *p.link_distance : std::max(r.initial_radius, 4.0 * sp);
+  r.link_distance = p.link_distance ? *p.link_distance : std::max(r.initial_radius, kLinkSpacings * sp);
   r.accept_distance = p.accept_fraction * epsilon;
   r.sweep_radius = p.sweep_fraction * epsilon;
-  r.cos_corner = std::cos(p.corner_angle_deg * 3.14159265358979323846 / 180.0);
+  r.cos_corner = std::cos(p.corner_angle_deg * std::numbers::pi / 180.0);
   r.max_iterations = p.max_iterations;
   r.seed = p.seed;
   if (p.rho_low) {
@@ -175,9 +202,10 @@ AnsasResolved resolve_ansas_params(const std::vector<Vec2>& pts, double epsilon,
     r.rho_low = *p.rho_low;
     r.rho_high = *p.rho_high;
   }
-  const double budget = std::max(0.85 * epsilon - w, 0.2 * epsilon);
-  r.lambda2_low = w * w / 3.0 + budget * budget / 5.0;
-  r.lambda2_high = w * w / 3.0 + budget * budget / 20.0;
+  const double budget = std::max(kBudgetTolerances * epsilon - w, kMinBudgetTolerances * epsilon);
+  // w²/3: the variance of a uniform band of half-width w.
+  r.lambda2_low = w * w / kUniformBandVariance + budget * budget / kLowSagittaDivisor;
+  r.lambda2_high = w * w / kUniformBandVariance + budget * budget / kHighSagittaDivisor;
   return r;
 }
 
