@@ -28,7 +28,7 @@
 #include "app/outlier_options.h"
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
-#include "slicer/error/contour_stray.h"
+#include "slicer/report/stack_measure.h"
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
@@ -60,16 +60,12 @@ int run_check(const CheckOptions& o) {
   const BuildFrame frame = build_frame(kept, parse_build_direction(o.build_dir));
   const CloudPoints pts = frame.apply(kept);
   const CloudPoints outlier_pts = frame.apply(outlier_points(cloud.points, outliers));
-  const ShapeError err = measure_shape_error(stack, pts, o.tol);
-  StrayParams sp;
-  sp.reach_mm = 0.5 * o.tol;
-  sp.sample_mm = 0.25 * o.tol;
-  const std::vector<double> stray = contour_stray(stack, pts, sp);
-  ScanSurfaceParams ssp;
-  ssp.settle = 0.5 * o.tol;  // as the search judges it
-  const ScanSurface scan(pts, ssp);
-  const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
-  const std::vector<double> outlier_dist = outlier_distances(stack, outlier_pts);
+  const ScanSurface scan(pts, judge_scan_params(o.tol));  // as the search judges
+  const StackMeasure m = measure_stack(stack, pts, outlier_pts, scan, o.tol);  // as `slice` measures
+  const ShapeError& err = m.err;
+  const std::vector<double>& stray = m.stray;
+  const PartSurfaceError& part = m.part;
+  const std::vector<double>& outlier_dist = m.outlier_dist;
 
   nlohmann::json invalid = nlohmann::json::array();
   for (std::size_t k = 0; k < stack.size(); ++k) {

@@ -22,7 +22,6 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -34,7 +33,6 @@
 #include "machine/slice_limits.h"
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/validate_for_slicing.h"
-#include "slicer/error/contour_stray.h"
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
@@ -44,7 +42,8 @@
 #include "slicer/layers/write_stl.h"
 #include "slicer/layers/write_svg.h"
 #include "slicer/report/layer_plots.h"
-#include "slicer/report/layer_table.h"
+#include "slicer/report/slice_report.h"
+#include "slicer/report/stack_measure.h"
 #include "slicer/report/outlier_table.h"
 #include "slicer/slicing/slice_cloud.h"
 
@@ -94,7 +93,7 @@ int run_slice(const SliceOptions& o) {
   p.build_dir = parse_build_direction(o.build_dir);
   p.outliers = o.outliers.params();
   // Thickness limits: the flags, narrowed by the machine profile when one is given.
-  p.min_layer = o.min_layer.value_or(std::clamp(o.tol / 4.0, 0.01, 0.2));
+  p.min_layer = o.min_layer.value_or(default_min_layer(o.tol));
   if (o.max_layer) p.max_layer = *o.max_layer;
   std::string machine;
   if (!o.profile.empty()) {
@@ -120,22 +119,14 @@ int run_slice(const SliceOptions& o) {
   const std::string bytes = write_cli_to_string(r.stack, wo);
   LayerStack stack = read_cli_from_memory(
       std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), o.out);
-  const ShapeError err = measure_shape_error(stack, r.build_points, o.tol);
-  store_shape_error(stack, err);
-  StrayParams sp;  // as `cloudrp check` measures it
-  sp.reach_mm = 0.5 * o.tol;
-  sp.sample_mm = 0.25 * o.tol;
-  const std::vector<double> stray = contour_stray(stack, r.build_points, sp);
   // The search's own model of the scanned surface (as it judged; its planes fitted).
   std::shared_ptr<const ScanSurface> own;
-  if (!r.scan) {
-    ScanSurfaceParams ssp;
-    ssp.settle = 0.5 * o.tol;  // as the search judges it
-    own = std::make_shared<const ScanSurface>(r.build_points, ssp);
-  }
-  const ScanSurface& scan = r.scan ? *r.scan : *own;
-  const PartSurfaceError part = measure_part_surface_error(stack, scan, report_surface_params(o.tol));
-  const std::vector<double> outlier_dist = outlier_distances(stack, r.outlier_points);
+  if (!r.scan) own = std::make_shared<const ScanSurface>(r.build_points, judge_scan_params(o.tol));
+  const StackMeasure m = measure_stack(stack, r.build_points, r.outlier_points, r.scan ? *r.scan : *own, o.tol);
+  store_shape_error(stack, m.err);
+  const ShapeError& err = m.err;
+  const PartSurfaceError& part = m.part;
+  const std::vector<double>& outlier_dist = m.outlier_dist;
   const double measure_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -173,42 +164,9 @@ int run_slice(const SliceOptions& o) {
   const double total_s = seconds_since(t_start);
 
   if (!o.report.empty()) {
-    nlohmann::json j;
-    j["tool"] = "cloudrp slice";
-    const BoundingBox box = bounding_box(cloud.points);
-    j["cloud"] = {{"file", o.cloud},
-                  {"format", cloud.format},
-                  {"points", cloud.size()},
-                  {"points_kept", r.build_points.rows()},
-                  {"bbox", {{box.min.x(), box.min.y(), box.min.z()}, {box.max.x(), box.max.y(), box.max.z()}}}};
-    j["params"] = {{"tol", p.tol},
-                   {"method", o.method},
-                   {"min_layer", p.min_layer},
-                   {"max_layer", json_number(p.max_layer)},
-                   {"step", p.step},
-                   {"build_dir", {p.build_dir.x(), p.build_dir.y(), p.build_dir.z()}},
-                   {"profile", o.profile},
-                   {"machine", machine}};
-    const Eigen::Matrix3d& R = r.frame.rotation;
-    j["frame"] = {{"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-                  {"z_shift", r.frame.z_shift}};
-    nlohmann::json layers = layer_table_json(stack, err, &stray, &part);
-    for (std::size_t k = 0; k < layers.size() && k < r.rough_thickness.size(); ++k) {
-      layers[k]["rough_thickness"] = r.rough_thickness[k];
-      layers[k]["candidates"] = r.candidates[k];
-    }
-    j["layers"] = std::move(layers);
-    j["totals"] = shape_error_totals_json(stack, err, o.tol, &stray, &part);
-    j["outliers"] = outliers_json(r.outliers, p.outliers, cloud.points, &outlier_dist);
-    j["unheld_layers"] = r.unheld_layers;
-    j["ansas_fallback_layers"] = r.ansas_fallback_layers;
-    j["times_s"] = {{"load", load_s},          {"tree_and_spacing", r.times.tree_s},
-                    {"outliers", r.times.outliers_s},
-                    {"frame", r.times.frame_s},
-                    {"sort_and_slope", r.times.sort_s}, {"layers", r.times.layers_s},
-                    {"measure", measure_s},    {"write", write_s},
-                    {"total", total_s}};
-    write_text(o.report, j.dump(1) + "\n");
+    const SliceReportInput in{o.cloud, cloud, p, o.method, o.profile, machine, r, stack, m,
+                              {load_s, measure_s, write_s, total_s}};
+    write_text(o.report, slice_report_json(in).dump(1) + "\n");
   }
 
   std::size_t vertices = 0;

@@ -64,7 +64,7 @@ SlicedUpload slice_for_machine(const PointCloud& cloud, const nlohmann::json& s,
   p.measure = false;  // measured below, on the stack as written
   p.method = *parse_contour_method(s.at("method").get<std::string>());
   p.build_dir = parse_build_direction(s.at("build_dir").get<std::string>());
-  p.min_layer = s.contains("min_layer") ? s["min_layer"].get<double>() : std::clamp(p.tol / 4.0, 0.01, 0.2);
+  p.min_layer = s.contains("min_layer") ? s["min_layer"].get<double>() : default_min_layer(p.tol);
   if (s.contains("max_layer")) p.max_layer = s["max_layer"].get<double>();
   machine::limit_to_machine(p, machine);
 

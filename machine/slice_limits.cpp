@@ -1,5 +1,7 @@
 #include "machine/slice_limits.h"
 
+#include "machine/spec_from_profile.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,10 +10,16 @@
 namespace cloudrp::machine {
 
 void limit_to_machine(SliceParams& p, const config::MachineProfile& prof) {
-  p.min_layer = std::max(p.min_layer, prof.layers.min_thickness_mm);
-  p.max_layer = std::min(p.max_layer, prof.layers.max_thickness_mm);
-  p.step = prof.layers.variable ? prof.layers.step_mm : 0.0;
-  if (!prof.layers.variable) p.min_layer = p.max_layer = prof.layers.max_thickness_mm;
+  // The machine's thickness rule has one home, its MachineSpec (what job_check checks).
+  const MachineSpec m = spec_from_profile(prof);
+  if (m.variable_thickness) {
+    p.min_layer = std::max(p.min_layer, m.min_thickness_mm);
+    p.max_layer = std::min(p.max_layer, m.max_thickness_mm);
+    p.step = m.thickness_step_mm;
+  } else {
+    p.min_layer = p.max_layer = m.fixed_thickness_mm;
+    p.step = 0.0;
+  }
   if (p.min_layer > p.max_layer)
     throw std::invalid_argument(fmt::format("--min-layer {} mm is above the machine's maximum {} mm ({})",
                                             p.min_layer, p.max_layer, prof.source));

@@ -10,6 +10,13 @@
 
 namespace cloudrp {
 
+StrayParams report_stray_params(double tol) {
+  StrayParams p;
+  p.reach_mm = 0.5 * tol;
+  p.sample_mm = 0.25 * tol;
+  return p;
+}
+
 std::vector<double> contour_stray(const LayerStack& stack, const CloudPoints& pts,
                                   const StrayParams& prm) {
   std::vector<double> out(stack.size(), 0.0);

@@ -23,6 +23,10 @@ struct StrayParams {
   double reach_mm = 0.0;    // slab widened by this much above and below
 };
 
+// As `slice`'s report and `check` measure it: a slab widened by ε/2 (walls are traced
+// from a window taller than a thin slab), edges sampled every ε/4.
+StrayParams report_stray_params(double tol);
+
 std::vector<double> contour_stray(const LayerStack& stack, const CloudPoints& build_points,
                                   const StrayParams& params = {});
 

@@ -15,6 +15,12 @@
 
 namespace cloudrp {
 
+ScanSurfaceParams judge_scan_params(double tol) {
+  ScanSurfaceParams p;
+  p.settle = 0.5 * tol;
+  return p;
+}
+
 namespace {
 
 // The point of triangle abc nearest to p (Ericson, Real-Time Collision Detection, 5.1.5).

@@ -126,6 +126,10 @@ struct ScanSample {
   double signed_distance = 0.0;  // mm
 };
 
+// The model as a judge of "within ε?" uses it (the search, `slice`'s report, `check`):
+// settle ε/2.
+ScanSurfaceParams judge_scan_params(double tol);
+
 class ScanSurface {
  public:
   explicit ScanSurface(const CloudPoints& points, const ScanSurfaceParams& params = {});

@@ -35,6 +35,8 @@ void check_params(const SliceParams& p) {
 }
 }  // namespace
 
+double default_min_layer(double tol_mm) { return std::clamp(tol_mm / 4.0, 0.01, 0.2); }
+
 SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
                         const SliceProgress& progress) {
   check_params(params);
@@ -124,9 +126,7 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // leave the area of a scan sampled about as sparsely as ε full of holes.
   tp.contour.cap_close_cells = std::max(1, static_cast<int>(std::ceil(2.7 * res.spacing / tp.contour.cap_cell)));
   // Part → scan: every candidate's own surface is judged against the scanned surface.
-  ScanSurfaceParams ssp;
-  ssp.settle = 0.5 * params.tol;  // the judge asks "within ε?"
-  res.scan = std::make_shared<const ScanSurface>(res.build_points, ssp);
+  res.scan = std::make_shared<const ScanSurface>(res.build_points, judge_scan_params(params.tol));
   const ScanSurface& scan = *res.scan;
   // The judge touches nearly every point's plane: fitted all at once, in spatial order.
   scan.fit_all();

@@ -83,6 +83,10 @@ struct SliceResult {
 };
 
 // Throws std::invalid_argument for unusable parameters (tol <= 0, min > max, ...).
+// The thinnest layer when the operator names none: ε/4, within 0.01..0.2 mm (a quarter
+// of the tolerance resolves a cap's step; a machine's profile narrows it further).
+double default_min_layer(double tol_mm);
+
 SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
                         const SliceProgress& progress = {});
 
