@@ -27,7 +27,6 @@
 #include "drivers/protocol/state_dir_lock.h"
 #include "machine/build_plan.h"
 #include "machine/job_error.h"
-#include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
 #include "machine/open_journal.h"
@@ -201,7 +200,7 @@ int run_send(const SendOptions& o) {
   // of a job there refuses at once, before it connects or reads the journal.
   std::unique_ptr<protocol::StateDirLock> lock;
   if (!o.dry_run) {
-    const fs::path dir = !o.state_dir.empty() ? fs::path(o.state_dir) : fs::path(o.job + ".state");
+    const fs::path dir = !o.state_dir.empty() ? fs::path(o.state_dir) : machine::default_state_dir(o.job);
     try {
       lock = std::make_unique<protocol::StateDirLock>(dir, "cloudrp send " + o.job);
     } catch (const protocol::StateDirBusy& e) {
@@ -235,10 +234,9 @@ int run_send(const SendOptions& o) {
   // 5. The journal (the lock above makes its check-then-create safe).
   const fs::path state_dir = o.dry_run ? dry_state->path / "controller"
                              : !o.state_dir.empty() ? fs::path(o.state_dir)
-                                                    : fs::path(o.job + ".state");
-  const std::uint64_t id = machine::job_id(plan.layers, spec.name);
-  machine::JournalHeader header{id, machine::new_owner_token(), plan.layers.size(), o.job, o.profile, spec.name};
-  machine::Journal journal = machine::open_journal(machine::journal_path(state_dir, id), header, o.resume);
+                                                    : machine::default_state_dir(o.job);
+  const machine::JournalHeader header = machine::send_journal_header(plan, spec.name, o.job, o.profile);
+  machine::Journal journal = machine::open_journal(machine::journal_path(state_dir, header.job_id), header, o.resume);
   if (journal.state().end == machine::JournalState::End::done) {
     fmt::print("the journal says every layer of this job was built already ({}); nothing to do\n",
                journal.path().string());

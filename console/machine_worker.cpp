@@ -10,7 +10,6 @@
 #include "drivers/machine_client.h"
 #include "machine/fault_advice.h"
 #include "machine/job_error.h"
-#include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
 #include "machine/open_journal.h"
@@ -129,11 +128,9 @@ void ConsoleService::run(MachineSlot& m, const std::shared_ptr<Job>& j) {
     machine::probe_machine(*link, m.m->spec(), m.m->profile_path(), plan);
 
     const fs::path dir = job_dir(id) / "send";
-    const std::uint64_t jid = machine::job_id(plan.layers, m.m->spec().name);
-    const fs::path path = machine::journal_path(dir, jid);
+    const machine::JournalHeader header = machine::send_journal_header(plan, m.m->spec().name, name, m.m->profile_path());
+    const fs::path path = machine::journal_path(dir, header.job_id);
     const bool resume = fs::exists(path) && machine::read_journal(path).end == machine::JournalState::End::open;
-    machine::JournalHeader header{jid, machine::new_owner_token(), plan.layers.size(), name,
-                                  m.m->profile_path(), m.m->spec().name};
     machine::Journal journal = machine::open_journal(path, header, resume);
     {
       std::lock_guard lock(mu_);

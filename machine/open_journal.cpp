@@ -5,6 +5,7 @@
 #include <random>
 
 #include "machine/job_error.h"
+#include "machine/job_id.h"
 
 namespace cloudrp::machine {
 
@@ -42,5 +43,13 @@ std::uint64_t new_owner_token() {
   while (v == 0) v = (std::uint64_t{rd()} << 32) ^ rd();
   return v;
 }
+
+JournalHeader send_journal_header(const BuildPlan& plan, const std::string& machine, const std::string& job_file,
+                                  const std::string& profile_file) {
+  return JournalHeader{job_id(plan.layers, machine), new_owner_token(), plan.layers.size(), job_file, profile_file,
+                       machine};
+}
+
+std::filesystem::path default_state_dir(const std::string& job_file) { return std::filesystem::path(job_file + ".state"); }
 
 }  // namespace cloudrp::machine

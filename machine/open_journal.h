@@ -9,11 +9,16 @@
 //     JobError(other_job) ("continue it with --resume").
 // The caller holds the state directory's lock. FormatError from reading or writing.
 // new_owner_token(): a random non-zero 64-bit token a controller owns a job with.
+// send_journal_header(plan, machine, job, profile): the header of a new journal of that
+// plan on that machine: its job id (job_id.h), a new owner token, the planned layers.
+// default_state_dir(job): where `cloudrp send` keeps a job's journal when the operator
+// names no --state-dir: JOB.state beside the job file.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 
+#include "machine/build_plan.h"
 #include "machine/journal.h"
 
 namespace cloudrp::machine {
@@ -21,5 +26,10 @@ namespace cloudrp::machine {
 Journal open_journal(const std::filesystem::path& path, const JournalHeader& header, bool resume);
 
 std::uint64_t new_owner_token();
+
+JournalHeader send_journal_header(const BuildPlan& plan, const std::string& machine, const std::string& job_file,
+                                  const std::string& profile_file);
+
+std::filesystem::path default_state_dir(const std::string& job_file);
 
 }  // namespace cloudrp::machine
