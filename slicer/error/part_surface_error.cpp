@@ -45,6 +45,7 @@ namespace {
 struct Resolved {
   double tol, finest, refine_above;
   bool stop;
+  bool platform = false;  // the cap measured is the platform face (nothing below it)
 };
 
 Resolved resolve(const PartSurfaceParams& p) {
@@ -180,6 +181,9 @@ void cap_cell(const RegionIndex& cap, std::int64_t ix, std::int64_t iy, int leve
     smp = *kept;
   } else {
     smp = scan.sample(q);
+    // The platform face is compared with the scan only where the scan holds a level face
+    // there (a scanned bottom); elsewhere the scan never saw it (the part stood on it).
+    if (r.platform && !smp.unscanned && !scan.level_data_at(q, r.tol)) smp.unscanned = true;
     if (cache) cache->insert(key, smp);
   }
   const double d = smp.distance;
@@ -273,7 +277,8 @@ SurfacePatchError wall_error(const Paths& region, double z_bottom, double z_top,
 
 SurfacePatchError cap_error(const Paths& below, const Paths& above, double z,
                             const ScanSurface& scan, const PartSurfaceParams& params) {
-  const Resolved r = resolve(params);
+  Resolved r = resolve(params);
+  r.platform = below.empty() && std::fabs(z - params.platform_z) <= 1e-9;  // NaN: never
   const Paths cap = region_union(region_difference(below, above), region_difference(above, below));
   if (cap.empty()) return {};
   const RegionIndex index(cap);
@@ -330,11 +335,13 @@ PartSurfaceError measure_part_surface_error(const LayerStack& stack, const ScanS
                                             const PartSurfaceParams& params) {
   PartSurfaceError out;
   out.layers.resize(stack.size());
+  PartSurfaceParams p = params;
+  if (std::isnan(p.platform_z) && !stack.empty()) p.platform_z = stack.z_bottom(0);
   Paths below;
   for (std::size_t k = 0; k < stack.size(); ++k) {
     Paths region = contour_paths(stack.layers[k]);
     out.layers[k] = layer_surface_error(below, region, stack.z_bottom(k), stack.layers[k].z_top,
-                                        k + 1 == stack.size(), scan, params);
+                                        k + 1 == stack.size(), scan, p);
     const SurfacePatchError all = out.layers[k].all();
     const bool worse = all.samples > 0 && (out.total.samples == 0 || all.worst > out.total.worst);
     out.total.merge(all);

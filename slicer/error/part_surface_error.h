@@ -23,7 +23,10 @@
 // their samples (PartSurfaceParams::cap_cache). Surface that
 // faces an opening of the scan (scan_surface.h: beyond a boundary point's neighbourhood)
 // has nothing to be compared with: it is counted apart (area_unscanned) and reported, not
-// judged. Approximate:
+// judged. So does the platform face where the scan holds no level face at the platform
+// (ScanSurface::level_data_at): a part scanned standing on a table never shows its
+// bottom, and its nearest data may be its own top, a plate's thickness away; where the
+// bottom was scanned, it is judged like any cap. Approximate:
 // the scanned surface is a model (see scan_surface.h), and a feature narrower than
 // `finest` between two samples can be missed.
 //
@@ -52,6 +55,10 @@ struct PartSurfaceParams {
   // Where cap samples are kept (sample_cache.h), for a judge that measures several caps on
   // one plane; null: none kept. The figures are the same either way.
   SampleCache* cap_cache = nullptr;
+  // The platform's height, mm: the cap on it is the platform face, judged only where the
+  // scan holds a level face there (see above). NaN: none given (measure_part_surface_error
+  // takes its stack's platform).
+  double platform_z = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SurfacePatchError {

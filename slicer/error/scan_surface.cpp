@@ -470,6 +470,16 @@ Eigen::Vector3d ScanSurface::nearest(const Eigen::Vector3d& q) const {
   return points_.row(static_cast<Eigen::Index>(i)).transpose();
 }
 
+bool ScanSurface::level_data_at(const Eigen::Vector3d& q, double dz) const {
+  if (size() == 0) return false;
+  std::size_t i = 0;
+  double d2 = 0;
+  tree_.knn(q.data(), 1, &i, &d2);
+  if (!(std::fabs(points_(static_cast<Eigen::Index>(i), 2) - q.z()) <= dz)) return false;
+  const Plane& pl = plane(i);
+  return pl.planar && std::fabs(pl.normal.z()) >= std::cos(p_.face_angle);
+}
+
 double ScanSurface::distance(const Eigen::Vector3d& q) const { return sample(q).distance; }
 
 ScanSample ScanSurface::sample(const Eigen::Vector3d& q) const {

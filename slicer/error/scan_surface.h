@@ -155,6 +155,11 @@ class ScanSurface {
   ScanSample sample(const Eigen::Vector3d& q) const;
   // The cloud point nearest to q (the cloud must not be empty).
   Eigen::Vector3d nearest(const Eigen::Vector3d& q) const;
+  // Whether the scan holds a level face at q: the cloud point nearest to q lies within
+  // dz of q's height and its plane is planar and within face_angle of level. The
+  // platform face is judged only where this holds: a part scanned standing on a table
+  // has its bottom never seen, and where the bottom was scanned it is level data there.
+  bool level_data_at(const Eigen::Vector3d& q, double dz) const;
   // Whether cloud point i lies on the scan's boundary (see above), and the unit
   // direction toward the opening in its tangent plane (zero when it does not).
   bool on_boundary(std::size_t i) const { return plane(sorted_[i]).boundary; }

@@ -503,6 +503,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     PartSurfaceParams sp = report_surface_params(p_.tol);
     sp.stop_at_first = true;
     sp.cap_cache = &cap_cache_;
+    sp.platform_z = z_platform_;
     static const Paths kNone;
     c.part = layer_surface_error(regions_.empty() ? kNone : regions_.back(), contours, z_, zt, c.top,
                                  *p_.scan, sp);
@@ -961,6 +962,7 @@ double ThicknessSearch::exact_miss(const Candidate& c, double bound) const {
   if (c.contours.empty() && !c.top) return std::numeric_limits<double>::infinity();  // no empty layer
   PartSurfaceParams sp = report_surface_params(p_.tol);
   sp.cap_cache = &cap_cache_;
+  sp.platform_z = z_platform_;
   if (std::isfinite(bound)) {  // stop at the first sample past the bound (sampled as the report samples)
     sp.tol = std::max(bound, p_.tol);
     sp.stop_at_first = true;

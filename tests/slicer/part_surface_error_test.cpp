@@ -258,6 +258,48 @@ TEST(PartSurfaceError, OpeningsOfTheScanAreCountedApart) {
   EXPECT_EQ(e.layers[0].walls.area_over, 0.0);
 }
 
+// A plate scanned standing on a table (radius 5, 1 mm thick, its bottom never seen):
+// the platform's middle lies nearer the plate's own top (1 mm) than its rim. It is no
+// error: the scan holds no level face at the platform, so nothing measured says where
+// the bottom is. It is counted apart; the walls and the top are judged as ever.
+CloudPoints open_plate(double r_hole = 0.0) {
+  std::vector<Eigen::Vector3d> v;
+  cylinder(v, kR, 1.0);
+  if (r_hole > 0) cylinder(v, r_hole, 1.0);
+  annulus(v, r_hole, kR, 1.0);
+  return to_cloud(v);
+}
+
+TEST(PartSurfaceError, APlatformTheScanNeverSawIsCountedApart) {
+  const ScanSurface scan(open_plate());
+  const PartSurfaceError e = measure_part_surface_error(stack_of({layer(1.0, {disc(kR)})}), scan, params());
+  EXPECT_GT(e.layers[0].bottom_cap.area_unscanned, 0.9 * kPi * kR * kR);
+  EXPECT_LE(e.total.worst, kStep);
+  EXPECT_EQ(e.total.area_over, 0.0);
+}
+
+TEST(PartSurfaceError, AHoleFilledDownToAnUnseenPlatformStillFails) {
+  // The plate with a 2 mm bore, the stack's disc filling it: the platform under the
+  // bore is not judged (unseen), the top over it is, 2 mm from the bore's wall.
+  const ScanSurface scan(open_plate(2.0));
+  const PartSurfaceError e = measure_part_surface_error(stack_of({layer(1.0, {disc(kR)})}), scan, params());
+  EXPECT_GT(e.layers[0].top_cap.worst, 1.5);
+  EXPECT_GT(e.layers[0].top_cap.area_over, 5.0);
+}
+
+TEST(PartSurfaceError, AScannedPlatformIsJudged) {
+  // The same plate with its bottom scanned: the platform is measured, none of it apart.
+  std::vector<Eigen::Vector3d> v;
+  cylinder(v, kR, 1.0);
+  annulus(v, 0.0, kR, 0.0);
+  annulus(v, 0.0, kR, 1.0);
+  const ScanSurface scan(to_cloud(v));
+  const PartSurfaceError e = measure_part_surface_error(stack_of({layer(1.0, {disc(kR)})}), scan, params());
+  EXPECT_EQ(e.layers[0].bottom_cap.area_unscanned, 0.0);
+  EXPECT_NEAR(e.layers[0].bottom_cap.area, kPi * kR * kR, 1.0);
+  EXPECT_LE(e.total.worst, kStep);
+}
+
 TEST(PartSurfaceError, StopAtFirstStillFails) {
   const CloudPoints pts = closed_cylinder();
   const ScanSurface scan(pts);
