@@ -46,8 +46,9 @@ endif()
 # One library per room; dependencies run one way:
 #   cloudrp (app) -> console -> machine -> drivers, config, slicer(layer stack, scan vectors)
 #   console -> sim (the embedded machine)
-#   sim -> drivers/protocol, config, slicer(planar geometry, to check scan vectors)
-#   config uses slicer/vectors/scan_settings.h (plain figures, header only);
+#   sim -> drivers/protocol, drivers/serial_port.h, config, slicer(planar geometry)
+#   drivers -> drivers/protocol only
+#   config -> drivers/protocol (machine_uri.h), slicer/vectors/scan_settings.h (header only)
 #   slicer stands alone.
 add_subdirectory(slicer)
 add_subdirectory(config)

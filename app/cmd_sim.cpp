@@ -66,9 +66,9 @@ int run_sim(const SimCliOptions& o) {
   const config::MachineProfile profile = config::load_profile(o.profile);
   std::string uri_text = o.connect.empty() ? profile.connection : o.connect;
   std::string why;
-  auto uri = config::parse_machine_uri(uri_text, &why);
+  auto uri = protocol::parse_machine_uri(uri_text, &why);
   if (!uri) throw std::runtime_error(fmt::format("--connect '{}': {}", uri_text, why));
-  if (uri->scheme == config::UriScheme::tcp) {
+  if (uri->scheme == protocol::UriScheme::tcp) {
     uri->host = o.bind;  // loopback unless --bind
     if (!is_loopback(o.bind))
       std::fprintf(stderr,

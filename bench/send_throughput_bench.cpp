@@ -32,7 +32,6 @@
 #include <vector>
 
 #include "config/machine_profile.h"
-#include "drivers/layer_payload.h"
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
 #include "drivers/protocol/register_map.h"
@@ -40,6 +39,7 @@
 #include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
+#include "machine/make_payload.h"
 #include "machine/spec_from_profile.h"
 
 namespace {
@@ -102,8 +102,8 @@ std::uint64_t token() {
 
 // W raw writes of a full chunk to an open job; returns writes per second.
 double raw_rate(const config::MachineProfile& profile, const std::string& uri_text, std::size_t writes) {
-  const auto uri = config::parse_machine_uri(uri_text);
-  if (!uri || uri->scheme != config::UriScheme::tcp) usage("the raw baseline needs a tcp:// URI");
+  const auto uri = protocol::parse_machine_uri(uri_text);
+  if (!uri || uri->scheme != protocol::UriScheme::tcp) usage("the raw baseline needs a tcp:// URI");
   // Open a job for the chunks to belong to (so every write is one the machine accepts).
   auto link = drivers::open_link(uri_text, {profile.timeouts.response_ms, profile.timeouts.retries});
   drivers::MachineClient client(*link);
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
     const machine::BuildPlan plan = machine::build_plan(job, spec);
     std::size_t payload_bytes = 0;
     for (std::size_t i = 0; i < plan.layers.size(); ++i)
-      payload_bytes += 2 * protocol::encoded_words(drivers::make_payload(plan.layers.layers[i], plan.layers.z_bottom(i)));
+      payload_bytes += 2 * protocol::encoded_words(machine::make_payload(plan.layers.layers[i], plan.layers.z_bottom(i)));
 
     // Alternate raw and send rounds so both see the same load; keep the best of each
     // (the least disturbed by whatever else runs on the machine).

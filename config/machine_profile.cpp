@@ -300,7 +300,7 @@ MachineProfile parse_profile(std::string_view yaml_text, const std::string& sour
 
     p.connection = r.text(r.need(root, "connection", "connection"), "connection");
     std::string why;
-    auto uri = parse_machine_uri(p.connection, &why);
+    auto uri = protocol::parse_machine_uri(p.connection, &why);
     if (!uri) r.fail("connection", fmt::format("'{}': {}", p.connection, why));
     p.uri = *uri;
 

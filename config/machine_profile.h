@@ -51,7 +51,7 @@
 #include <string_view>
 
 #include "config/config_error.h"
-#include "config/machine_uri.h"
+#include "drivers/protocol/machine_uri.h"
 #include "slicer/vectors/scan_settings.h"  // plain figures, header only
 
 namespace cloudrp::config {
@@ -79,7 +79,7 @@ struct MachineTiming {
 struct MachineProfile {
   std::string name;                        // machine name, for messages and identity
   std::string connection;                  // URI as written (validated)
-  MachineUri uri;                          // the same, parsed
+  protocol::MachineUri uri;                          // the same, parsed
   Timeouts timeouts;                       // link timing
   LayerLimits layers;                      // thickness range the machine builds
   std::array<double, 3> build_envelope_mm{};  // x, y, z extents

@@ -26,7 +26,7 @@ ConsoleMachine::ConsoleMachine(const fs::path& profile, const std::string& where
     sim_ = std::make_unique<sim::SimMachine>(profile_, so);
   } else {
     std::string why;
-    if (!config::parse_machine_uri(uri_, &why))
+    if (!protocol::parse_machine_uri(uri_, &why))
       throw std::invalid_argument(fmt::format("{}: bad machine URI '{}': {}", profile_path_, uri_, why));
   }
 }

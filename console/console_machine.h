@@ -4,7 +4,7 @@
 // (the default: an embedded simulated machine, sim/sim_machine.h, for the profile, its
 // state kept in STATE/machines/ID so that it survives a restart of the console the way a
 // real machine survives a restart of its controller) or a machine URI
-// (config/machine_uri.h; "profile": the profile's own connection). The id is the
+// (drivers/protocol/machine_uri.h; "profile": the profile's own connection). The id is the
 // profile's machine name. open_link() gives a new Link each time (drivers/open_link.h, or
 // the in-process link onto the embedded machine). Errors: ConfigError (profile), LinkError
 // (bad URI), std::runtime_error (the embedded machine's state directory).

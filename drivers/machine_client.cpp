@@ -229,7 +229,7 @@ JobStart MachineClient::begin_job(std::uint64_t job_id, std::uint64_t owner,
   return {o.result == Result::resumed, status()};
 }
 
-SendResult MachineClient::send_layer(std::uint32_t index, const LayerPayload& payload) {
+SendResult MachineClient::send_layer(std::uint32_t index, const protocol::LayerPayload& payload) {
   if (owner_ == 0) throw std::logic_error("send_layer before begin_job");
   const std::vector<std::uint16_t> words = encode_payload(payload);
   SendResult sent;

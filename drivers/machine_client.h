@@ -30,8 +30,8 @@
 #include <string>
 
 #include "drivers/device_error.h"
-#include "drivers/layer_payload.h"
 #include "drivers/link.h"
+#include "drivers/protocol/layer_payload.h"
 #include "drivers/protocol/register_map.h"
 
 namespace cloudrp::drivers {
@@ -129,7 +129,7 @@ class MachineClient {
   JobStart begin_job(std::uint64_t job_id, std::uint64_t owner, std::uint32_t layer_count);
   // Chunked write of layer `index` + commit + acknowledgement. Idempotent: a layer the
   // machine already holds with the same CRC returns duplicate = true.
-  SendResult send_layer(std::uint32_t index, const LayerPayload& payload);
+  SendResult send_layer(std::uint32_t index, const protocol::LayerPayload& payload);
   void pause();
   void resume();
   void abort();

@@ -14,7 +14,7 @@ namespace {
 
 class ModbusLink final : public Link {
  public:
-  ModbusLink(config::MachineUri uri, LinkOptions options)
+  ModbusLink(protocol::MachineUri uri, LinkOptions options)
       : uri_(std::move(uri)), options_(options), name_(uri_.to_string()) {
     open();
   }
@@ -51,7 +51,7 @@ class ModbusLink final : public Link {
   std::string describe() const override { return name_; }
 
  private:
-  bool tcp() const { return uri_.scheme == config::UriScheme::tcp; }
+  bool tcp() const { return uri_.scheme == protocol::UriScheme::tcp; }
 
   void open() {
     if (tcp()) {
@@ -149,7 +149,7 @@ class ModbusLink final : public Link {
                                 options_.retries + 1, last_msg));
   }
 
-  config::MachineUri uri_;
+  protocol::MachineUri uri_;
   LinkOptions options_;
   std::string name_;
   modbus_t* ctx_ = nullptr;
@@ -157,7 +157,7 @@ class ModbusLink final : public Link {
 
 }  // namespace
 
-std::unique_ptr<Link> open_modbus_link(const config::MachineUri& uri, const LinkOptions& options) {
+std::unique_ptr<Link> open_modbus_link(const protocol::MachineUri& uri, const LinkOptions& options) {
   return std::make_unique<ModbusLink>(uri, options);
 }
 

@@ -9,12 +9,12 @@
 
 #include <memory>
 
-#include "config/machine_uri.h"
+#include "drivers/protocol/machine_uri.h"
 #include "drivers/link.h"
 
 namespace cloudrp::drivers {
 
 // Connects before returning; throws LinkError(connect).
-std::unique_ptr<Link> open_modbus_link(const config::MachineUri& uri, const LinkOptions& options);
+std::unique_ptr<Link> open_modbus_link(const protocol::MachineUri& uri, const LinkOptions& options);
 
 }  // namespace cloudrp::drivers

@@ -12,7 +12,7 @@
 
 #include "drivers/protocol/register_map.h"
 #include "drivers/protocol/serial_line.h"
-#include "drivers/protocol/serial_port.h"
+#include "drivers/serial_port.h"
 
 namespace cloudrp::drivers {
 namespace {
@@ -22,7 +22,7 @@ using Clock = std::chrono::steady_clock;
 
 class SerialLineLink final : public Link {
  public:
-  SerialLineLink(config::MachineUri uri, LinkOptions options)
+  SerialLineLink(protocol::MachineUri uri, LinkOptions options)
       : uri_(std::move(uri)), options_(options), name_(uri_.to_string()),
         rng_(std::random_device{}()) {
     open();
@@ -68,7 +68,7 @@ class SerialLineLink final : public Link {
  private:
   void open() {
     std::string why;
-    fd_ = protocol::open_serial_port(uri_.device, {uri_.baud, 'N', 8, 1}, &why);
+    fd_ = drivers::open_serial_port(uri_.device, {uri_.baud, 'N', 8, 1}, &why);
     if (fd_ < 0)
       throw LinkError(LinkErrc::connect, fmt::format("{}: cannot open {}: {}", name_,
                                                      uri_.device, why));
@@ -229,7 +229,7 @@ class SerialLineLink final : public Link {
                                       options_.retries + 1));
   }
 
-  config::MachineUri uri_;
+  protocol::MachineUri uri_;
   LinkOptions options_;
   std::string name_;
   std::mt19937 rng_;
@@ -241,7 +241,7 @@ class SerialLineLink final : public Link {
 
 }  // namespace
 
-std::unique_ptr<Link> open_serial_line_link(const config::MachineUri& uri,
+std::unique_ptr<Link> open_serial_line_link(const protocol::MachineUri& uri,
                                             const LinkOptions& options) {
   return std::make_unique<SerialLineLink>(uri, options);
 }

@@ -12,13 +12,13 @@
 
 #include <memory>
 
-#include "config/machine_uri.h"
+#include "drivers/protocol/machine_uri.h"
 #include "drivers/link.h"
 
 namespace cloudrp::drivers {
 
 // Opens the device and syncs; throws LinkError(connect | timeout).
-std::unique_ptr<Link> open_serial_line_link(const config::MachineUri& uri,
+std::unique_ptr<Link> open_serial_line_link(const protocol::MachineUri& uri,
                                             const LinkOptions& options);
 
 }  // namespace cloudrp::drivers

@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::abort();
     for (double e : p.build_envelope_mm)
       if (!(e > 0) || e > 2000) std::abort();
-    if (!cloudrp::config::parse_machine_uri(p.connection)) std::abort();
+    if (!cloudrp::protocol::parse_machine_uri(p.connection)) std::abort();
   } catch (const cloudrp::config::ConfigError&) {
   }
   return 0;

@@ -37,8 +37,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "drivers/layer_payload.h"
 #include "machine/machine_spec.h"
+#include "machine/make_payload.h"
 #include "slicer/layers/layer_stack.h"
 
 namespace cloudrp::machine {
@@ -55,7 +55,7 @@ struct BuildPlan {
   // A laser machine: the exposure of each planned layer (empty otherwise), what goes
   // with its vectors on the wire (payload format 2); layers whose E differs from the
   // reference (the laser's limits), and the plan's total scan time, s.
-  std::vector<drivers::LayerExposureMm> exposure;
+  std::vector<LayerExposureMm> exposure;
   std::vector<std::size_t> unreached;
   double scan_time_s = 0.0;
   bool vectors_made = false;          // send made the vectors (scan.in_send)

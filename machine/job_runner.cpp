@@ -7,7 +7,6 @@
 #include <optional>
 #include <thread>
 
-#include "drivers/layer_payload.h"
 #include "drivers/machine_client.h"
 #include "drivers/protocol/crc32.h"
 #include "machine/fault_advice.h"
@@ -170,9 +169,9 @@ class Runner {
     const auto words = protocol::encode_payload(payload(i));
     return protocol::crc32_words(words);
   }
-  drivers::LayerPayload payload(std::size_t i) const {
-    return drivers::make_payload(plan_.layers.layers[i], plan_.layers.z_bottom(i),
-                                 plan_.exposure.empty() ? nullptr : &plan_.exposure[i]);
+  protocol::LayerPayload payload(std::size_t i) const {
+    return make_payload(plan_.layers.layers[i], plan_.layers.z_bottom(i),
+                        plan_.exposure.empty() ? nullptr : &plan_.exposure[i]);
   }
 
   [[noreturn]] void inconsistent(const std::string& what) const {

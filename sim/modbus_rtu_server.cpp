@@ -19,7 +19,7 @@ constexpr std::uint64_t kRtuClient = 1;  // one master per bus
 
 class RtuServer final : public Server {
  public:
-  RtuServer(const config::MachineUri& uri, protocol::RegisterDevice& device, FaultInjector& faults)
+  RtuServer(const protocol::MachineUri& uri, protocol::RegisterDevice& device, FaultInjector& faults)
       : uri_(uri), device_(device), faults_(faults) {
     std::string why;
     if (!open(&why)) throw std::runtime_error(fmt::format("{}: cannot open: {}", uri_.to_string(), why));
@@ -120,7 +120,7 @@ class RtuServer final : public Server {
     }
   }
 
-  config::MachineUri uri_;
+  protocol::MachineUri uri_;
   protocol::RegisterDevice& device_;
   FaultInjector& faults_;
   modbus_t* ctx_ = nullptr;
@@ -130,7 +130,7 @@ class RtuServer final : public Server {
 
 }  // namespace
 
-std::unique_ptr<Server> start_modbus_rtu_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_modbus_rtu_server(const protocol::MachineUri& uri,
                                                 protocol::RegisterDevice& device,
                                                 FaultInjector& faults) {
   return std::make_unique<RtuServer>(uri, device, faults);

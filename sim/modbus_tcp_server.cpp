@@ -36,7 +36,7 @@ std::int64_t now_ms() {
 
 class TcpServer final : public Server {
  public:
-  TcpServer(const config::MachineUri& uri, protocol::RegisterDevice& device, FaultInjector& faults)
+  TcpServer(const protocol::MachineUri& uri, protocol::RegisterDevice& device, FaultInjector& faults)
       : device_(device), faults_(faults) {
     addrinfo hints{};
     hints.ai_family = AF_INET;
@@ -217,7 +217,7 @@ class TcpServer final : public Server {
 
 }  // namespace
 
-std::unique_ptr<Server> start_modbus_tcp_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_modbus_tcp_server(const protocol::MachineUri& uri,
                                                 protocol::RegisterDevice& device,
                                                 FaultInjector& faults) {
   return std::make_unique<TcpServer>(uri, device, faults);

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "drivers/protocol/serial_line.h"
-#include "drivers/protocol/serial_port.h"
+#include "drivers/serial_port.h"
 #include "sim/server.h"
 #include "sim/stop_pipe.h"
 
@@ -21,11 +21,11 @@ constexpr std::uint64_t kSerialClient = 1;
 
 class SerialLineServer final : public Server {
  public:
-  SerialLineServer(const config::MachineUri& uri, protocol::RegisterDevice& device,
+  SerialLineServer(const protocol::MachineUri& uri, protocol::RegisterDevice& device,
                    FaultInjector& faults)
       : uri_(uri), faults_(faults), line_device_(device, kSerialClient) {
     std::string why;
-    fd_ = protocol::open_serial_port(uri_.device, {uri_.baud, 'N', 8, 1}, &why);
+    fd_ = drivers::open_serial_port(uri_.device, {uri_.baud, 'N', 8, 1}, &why);
     if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", uri_.to_string(), why));
     thread_ = std::thread([this] { loop(); });
   }
@@ -53,7 +53,7 @@ class SerialLineServer final : public Server {
     while (!stop_.signalled()) {
       if (fd_ < 0) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        fd_ = protocol::open_serial_port(uri_.device, {uri_.baud, 'N', 8, 1}, nullptr);
+        fd_ = drivers::open_serial_port(uri_.device, {uri_.baud, 'N', 8, 1}, nullptr);
         assembler_.clear();
         continue;
       }
@@ -82,7 +82,7 @@ class SerialLineServer final : public Server {
     }
   }
 
-  config::MachineUri uri_;
+  protocol::MachineUri uri_;
   FaultInjector& faults_;
   sl::SerialLineDevice line_device_;
   sl::LineAssembler assembler_;
@@ -93,7 +93,7 @@ class SerialLineServer final : public Server {
 
 }  // namespace
 
-std::unique_ptr<Server> start_serial_line_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_serial_line_server(const protocol::MachineUri& uri,
                                                  protocol::RegisterDevice& device,
                                                  FaultInjector& faults) {
   return std::make_unique<SerialLineServer>(uri, device, faults);

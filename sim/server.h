@@ -15,7 +15,7 @@
 #include <memory>
 #include <string>
 
-#include "config/machine_uri.h"
+#include "drivers/protocol/machine_uri.h"
 #include "drivers/protocol/register_device.h"
 #include "sim/fault_plan.h"
 
@@ -28,16 +28,16 @@ class Server {
   virtual std::string address() const = 0;
 };
 
-std::unique_ptr<Server> start_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_server(const protocol::MachineUri& uri,
                                      protocol::RegisterDevice& device, FaultInjector& faults);
 
-std::unique_ptr<Server> start_modbus_tcp_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_modbus_tcp_server(const protocol::MachineUri& uri,
                                                 protocol::RegisterDevice& device,
                                                 FaultInjector& faults);
-std::unique_ptr<Server> start_modbus_rtu_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_modbus_rtu_server(const protocol::MachineUri& uri,
                                                 protocol::RegisterDevice& device,
                                                 FaultInjector& faults);
-std::unique_ptr<Server> start_serial_line_server(const config::MachineUri& uri,
+std::unique_ptr<Server> start_serial_line_server(const protocol::MachineUri& uri,
                                                  protocol::RegisterDevice& device,
                                                  FaultInjector& faults);
 

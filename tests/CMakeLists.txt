@@ -40,8 +40,9 @@ endfunction()
 
 cloudrp_test_suite(slicer cloudrp_slicer TBB::tbb)
 cloudrp_test_suite(config cloudrp_config)
-cloudrp_test_suite(drivers cloudrp_drivers cloudrp_sim cloudrp_config)
-cloudrp_test_suite(sim cloudrp_sim cloudrp_drivers cloudrp_config nlohmann_json::nlohmann_json)
+cloudrp_test_suite(drivers cloudrp_drivers cloudrp_sim cloudrp_config cloudrp_machine)
+cloudrp_test_suite(sim cloudrp_sim cloudrp_drivers cloudrp_config cloudrp_machine
+  nlohmann_json::nlohmann_json)
 cloudrp_test_suite(machine cloudrp_machine cloudrp_sim cloudrp_drivers cloudrp_config cloudrp_slicer)
 cloudrp_test_suite(app cloudrp_slicer cloudrp_machine nlohmann_json::nlohmann_json)
 cloudrp_test_suite(console cloudrp_console cloudrp_machine cloudrp_slicer nlohmann_json::nlohmann_json)

@@ -47,7 +47,7 @@ ConfigError error_of(const std::string& yaml) {
 TEST(MachineProfile, ReadsEveryKey) {
   const MachineProfile p = parse_profile(kGood, "m.yaml");
   EXPECT_EQ(p.name, "test-machine");
-  EXPECT_EQ(p.uri.scheme, UriScheme::tcp);
+  EXPECT_EQ(p.uri.scheme, protocol::UriScheme::tcp);
   EXPECT_EQ(p.uri.port, 1502);
   EXPECT_EQ(p.timeouts.response_ms, 500);
   EXPECT_EQ(p.timeouts.retries, 2);

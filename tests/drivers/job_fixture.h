@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "drivers/layer_payload.h"
+#include "machine/make_payload.h"
 #include "slicer/layers/layer_stack.h"
 
 namespace cloudrp::testing {
@@ -29,10 +29,10 @@ inline cloudrp::LayerStack ring_stack(int n, double thickness_mm) {
   return s;
 }
 
-inline std::vector<drivers::LayerPayload> ring_payloads(int n, double thickness_mm) {
+inline std::vector<protocol::LayerPayload> ring_payloads(int n, double thickness_mm) {
   const auto s = ring_stack(n, thickness_mm);
-  std::vector<drivers::LayerPayload> out;
-  for (std::size_t i = 0; i < s.size(); ++i) out.push_back(drivers::make_payload(s.layers[i], s.z_bottom(i)));
+  std::vector<protocol::LayerPayload> out;
+  for (std::size_t i = 0; i < s.size(); ++i) out.push_back(machine::make_payload(s.layers[i], s.z_bottom(i)));
   return out;
 }
 

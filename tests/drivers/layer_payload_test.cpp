@@ -1,13 +1,11 @@
-#include "drivers/layer_payload.h"
+#include "drivers/protocol/layer_payload.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "drivers/protocol/crc32.h"
-#include "drivers/protocol/layer_payload.h"
 #include "drivers/protocol/register_map.h"
-#include "tests/drivers/job_fixture.h"
 
 namespace cloudrp::protocol {
 namespace {
@@ -86,37 +84,6 @@ TEST(LayerPayload, DecodeNeverCrashesOnRandomWords) {
       EXPECT_EQ(encode_payload(*d.payload), w);
     }
   }
-}
-
-TEST(MakePayload, CarriesTheLayerExactlyInNanometres) {
-  const auto s = testing::ring_stack(3, 0.05);
-  const LayerPayload p = drivers::make_payload(s.layers[2], s.z_bottom(2));
-  EXPECT_EQ(p.z_top_nm, 150'000);
-  EXPECT_EQ(p.thickness_nm, 50'000u);
-  ASSERT_EQ(p.loops.size(), 2u);
-  ASSERT_EQ(p.loops[1].size(), s.layers[2].contours[1].points.size());
-  for (std::size_t i = 0; i < p.loops[1].size(); ++i) {
-    EXPECT_EQ(p.loops[1][i].x_nm, s.layers[2].contours[1].points[i].x);
-    EXPECT_EQ(p.loops[1][i].y_nm, s.layers[2].contours[1].points[i].y);
-  }
-  EXPECT_EQ(p.vertex_count(), 9u);
-}
-
-TEST(MakePayload, DropsDegenerateLoopsAndRefusesWhatTheWireCannotCarry) {
-  cloudrp::Layer l;
-  l.z_top = 1.0;
-  cloudrp::Contour two;
-  two.points = {to_point(0, 0), to_point(1, 1)};
-  l.contours = {two};
-  EXPECT_TRUE(drivers::make_payload(l, 0.9).loops.empty());
-  EXPECT_THROW(drivers::make_payload(l, 1.0), std::range_error);  // zero thickness
-  cloudrp::Contour far;
-  far.points = {to_point(0, 0), to_point(3000, 0), to_point(0, 1)};
-  l.contours = {far};
-  EXPECT_THROW(drivers::make_payload(l, 0.9), std::range_error);
-  l.contours.clear();
-  l.z_top = 5000;
-  EXPECT_THROW(drivers::make_payload(l, 4999), std::range_error);
 }
 
 }  // namespace

@@ -1,10 +1,8 @@
 // Layer payload format 2 (docs/protocol.md 1.3): a layer's hatches and exposure after its
 // loops, in the documented words; round trip; a payload without vectors is still format
-// 1 word for word; every truncated or zero field is a decode error at its offset;
-// make_payload rounds power to mW and speed to µm/s and carries every hatch in order.
+// 1 word for word; every truncated or zero field is a decode error at its offset.
 #include <gtest/gtest.h>
 
-#include "drivers/layer_payload.h"
 #include "drivers/protocol/layer_payload.h"
 #include "drivers/protocol/register_map.h"
 
@@ -87,24 +85,6 @@ TEST(LayerPayloadVectors, BadVectorFieldsFailAtTheirOffset) {
     w[0] = 3;
     EXPECT_NE(decode_payload(w).error.find("unknown format 3"), std::string::npos);
   }
-}
-
-TEST(LayerPayloadVectors, MakePayloadCarriesHatchesAndRoundsTheExposure) {
-  Layer l;
-  l.z_top = 0.08;
-  l.contours.push_back({{{0, 0}, {10'000'000, 0}, {10'000'000, 10'000'000}}, 1});
-  l.hatches.push_back({{{1, 2}, {3, 4}, {5, 6}, {7, 8}}, 1});
-  l.hatches.push_back({{{9, 10}, {11, 12}}, 2});
-  const drivers::LayerExposureMm e{0.1, 150.0004, 800.0006, 200.0, 1000.0};
-  const LayerPayload p = drivers::make_payload(l, 0.04, &e);
-  ASSERT_TRUE(p.vectors);
-  EXPECT_EQ(p.vectors->hatch_spacing_nm, 100'000u);
-  EXPECT_EQ(p.vectors->contour.power_mw, 150'000u);
-  EXPECT_EQ(p.vectors->contour.speed_um_s, 800'001u);
-  ASSERT_EQ(p.vectors->hatches.size(), 3u);
-  EXPECT_EQ(p.vectors->hatches[1].a, (Vertex{5, 6}));
-  EXPECT_EQ(p.vectors->hatches[2].b, (Vertex{11, 12}));
-  EXPECT_FALSE(drivers::make_payload(l, 0.04).vectors.has_value());  // no exposure: format 1
 }
 
 }  // namespace

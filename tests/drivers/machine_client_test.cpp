@@ -363,7 +363,7 @@ TEST(MachineClient, LayersTheMachineCannotBuildAreRefused) {
   // z must rise.
   EXPECT_EQ(refusal([&] { m.send_layer(1, ok[0]); }), Result::z_order);
   // Above the envelope (200 mm).
-  LayerPayload high = ok[1];
+  protocol::LayerPayload high = ok[1];
   high.z_top_nm = 250'000'000;
   EXPECT_EQ(refusal([&] { m.send_layer(1, high); }), Result::envelope);
 }
@@ -391,10 +391,10 @@ TEST(MachineClient, BusyAnswersAreRetried) {
 TEST(MachineClient, ALargeLayerTravelsInManyChunks) {
   Rig rig;
   MachineClient m(*rig.link);
-  LayerPayload p;
+  protocol::LayerPayload p;
   p.z_top_nm = 100'000;
   p.thickness_nm = 100'000;
-  std::vector<Vertex> loop;
+  std::vector<protocol::Vertex> loop;
   for (int i = 0; i < 5000; ++i)  // a 5000-gon
     loop.push_back({static_cast<std::int32_t>(50e6 + 40e6 * std::cos(i * 2 * M_PI / 5000)),
                     static_cast<std::int32_t>(50e6 + 40e6 * std::sin(i * 2 * M_PI / 5000))});

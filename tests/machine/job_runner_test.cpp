@@ -261,7 +261,7 @@ TEST(JobRunner, APauseAfterTheMachinesRestartIsResumedByTheRunner) {
     c.begin_job(b.id, b.owner, static_cast<std::uint32_t>(b.plan.layers.size()));
     Journal j = b.new_journal();
     for (std::uint32_t i = 0; i < 8; ++i) {
-      c.send_layer(i, drivers::make_payload(b.plan.layers.layers[i], b.plan.layers.z_bottom(i)));
+      c.send_layer(i, machine::make_payload(b.plan.layers.layers[i], b.plan.layers.z_bottom(i)));
       j.confirm(i);
     }
   }

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "drivers/layer_payload.h"
+#include "machine/make_payload.h"
 #include "slicer/vectors/scan_layers.h"
 
 namespace cloudrp::sim {
@@ -32,9 +32,9 @@ protocol::LayerPayload laser_layer(int passes = 1) {
   set.contour_passes = passes;
   const ScanJob job = scan_layers(s, set);
   const ScanLayerInfo& in = job.layers[0];
-  const drivers::LayerExposureMm e{set.hatch_spacing_mm, in.contour.power_w, in.contour.speed_mm_s,
+  const machine::LayerExposureMm e{set.hatch_spacing_mm, in.contour.power_w, in.contour.speed_mm_s,
                                    in.hatch.power_w, in.hatch.speed_mm_s};
-  return drivers::make_payload(job.stack.layers[0], 0.0, &e);
+  return machine::make_payload(job.stack.layers[0], 0.0, &e);
 }
 
 TEST(VectorCheck, SlicerVectorsAreInsideAndCoverTheRaster) {

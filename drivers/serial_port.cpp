@@ -1,4 +1,4 @@
-#include "drivers/protocol/serial_port.h"
+#include "drivers/serial_port.h"
 
 #include <fcntl.h>
 #include <termios.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace cloudrp::protocol {
+namespace cloudrp::drivers {
 namespace {
 
 speed_t speed_of(int baud) {
@@ -68,4 +68,4 @@ int open_serial_port(const std::string& device, const SerialSettings& s, std::st
   return fd;
 }
 
-}  // namespace cloudrp::protocol
+}  // namespace cloudrp::drivers

@@ -1,5 +1,6 @@
 // serial_port.h — open a serial device (or a pseudo-terminal) raw, for the serial line
-// protocol's two ends. termios directly: the same path serves a USB adapter and a socat
+// protocol's two ends. A driver (it opens an OS port), not protocol; the simulator's
+// serial server (sim/serial_line_server.cpp) opens its end with it. termios directly: the same path serves a USB adapter and a socat
 // pty, with no modem-line ioctls a pty would refuse.
 //
 // open_serial_port() returns a non-blocking file descriptor configured raw (8 data
@@ -8,10 +9,10 @@
 
 #include <string>
 
-namespace cloudrp::protocol {
+namespace cloudrp::drivers {
 
 struct SerialSettings {
-  int baud = 115200;   // one of the standard rates (config/machine_uri.h)
+  int baud = 115200;   // one of the standard rates (drivers/protocol/machine_uri.h)
   char parity = 'N';   // 'N', 'E', 'O'
   int data_bits = 8;   // 7 or 8
   int stop_bits = 1;   // 1 or 2
@@ -19,4 +20,4 @@ struct SerialSettings {
 
 int open_serial_port(const std::string& device, const SerialSettings& s, std::string* why);
 
-}  // namespace cloudrp::protocol
+}  // namespace cloudrp::drivers

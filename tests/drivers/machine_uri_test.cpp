@@ -1,8 +1,8 @@
-#include "config/machine_uri.h"
+#include "drivers/protocol/machine_uri.h"
 
 #include <gtest/gtest.h>
 
-namespace cloudrp::config {
+namespace cloudrp::protocol {
 namespace {
 
 TEST(MachineUri, ParsesTcp) {
@@ -54,4 +54,4 @@ TEST(MachineUri, RejectsMalformedWithAReason) {
 }
 
 }  // namespace
-}  // namespace cloudrp::config
+}  // namespace cloudrp::protocol

@@ -1,4 +1,4 @@
-#include "config/machine_uri.h"
+#include "drivers/protocol/machine_uri.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <charconv>
 #include <set>
 
-namespace cloudrp::config {
+namespace cloudrp::protocol {
 namespace {
 
 bool fail(std::string* why, std::string msg) {
@@ -141,4 +141,4 @@ std::optional<MachineUri> parse_machine_uri(std::string_view text, std::string* 
   return u;
 }
 
-}  // namespace cloudrp::config
+}  // namespace cloudrp::protocol

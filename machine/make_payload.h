@@ -1,4 +1,5 @@
-// layer_payload.h — a slicer layer turned into what the machine receives.
+// make_payload.h — a slicer layer turned into what the machine receives (the job runner
+// calls it for each layer it sends; drivers/ sees only the protocol payload).
 //
 // make_payload(layer, z_bottom) takes the layer's closed contours (int64 nm, already
 // fixed-point) and its z range (mm) and produces the protocol payload: z_top and
@@ -16,10 +17,7 @@
 #include "drivers/protocol/layer_payload.h"
 #include "slicer/layers/layer_stack.h"
 
-namespace cloudrp::drivers {
-
-using protocol::LayerPayload;
-using protocol::Vertex;
+namespace cloudrp::machine {
 
 struct LayerExposureMm {
   double hatch_spacing_mm = 0.0;
@@ -27,7 +25,7 @@ struct LayerExposureMm {
   double hatch_power_w = 0.0, hatch_speed_mm_s = 0.0;
 };
 
-LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
-                          const LayerExposureMm* exposure = nullptr);
+protocol::LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
+                                    const LayerExposureMm* exposure = nullptr);
 
-}  // namespace cloudrp::drivers
+}  // namespace cloudrp::machine

@@ -1,4 +1,4 @@
-#include "drivers/layer_payload.h"
+#include "machine/make_payload.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace cloudrp::drivers {
+namespace cloudrp::machine {
 namespace {
 
 constexpr std::int64_t kMax = std::numeric_limits<std::int32_t>::max();
@@ -38,9 +38,9 @@ std::uint32_t scaled(double v, double scale, double z_top_mm, const char* what) 
 
 }  // namespace
 
-LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
-                          const LayerExposureMm* exposure) {
-  LayerPayload p;
+protocol::LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
+                                    const LayerExposureMm* exposure) {
+  protocol::LayerPayload p;
   const std::int64_t top = mm_to_nm(layer.z_top, layer.z_top, "z_top");
   const std::int64_t bottom = mm_to_nm(z_bottom_mm, layer.z_top, "z_bottom");
   if (top <= bottom)
@@ -51,7 +51,7 @@ LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
   p.loops.reserve(layer.contours.size());
   for (const auto& c : layer.contours) {
     if (c.points.size() < 3) continue;
-    std::vector<Vertex> loop;
+    std::vector<protocol::Vertex> loop;
     loop.reserve(c.points.size());
     for (const auto& pt : c.points)
       loop.push_back({wire(pt.x, layer.z_top, "x"), wire(pt.y, layer.z_top, "y")});
@@ -74,4 +74,4 @@ LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom_mm,
   return p;
 }
 
-}  // namespace cloudrp::drivers
+}  // namespace cloudrp::machine

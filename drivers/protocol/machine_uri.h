@@ -1,4 +1,6 @@
-// machine_uri.h — the connection URI of a machine, parsed and checked.
+// machine_uri.h — the connection URI of a machine, parsed and checked. A link address,
+// so it lives with the protocol: drivers/ opens a link to it, sim/ listens on it, and a
+// machine profile (config/) carries one.
 //
 // Accepted forms (docs/protocol.md):
 //   tcp://HOST:PORT                      Modbus TCP; HOST a name or dotted IPv4, PORT 0..65535
@@ -18,7 +20,7 @@
 #include <string>
 #include <string_view>
 
-namespace cloudrp::config {
+namespace cloudrp::protocol {
 
 enum class UriScheme { tcp, rtu, serial };
 
@@ -41,4 +43,4 @@ std::optional<MachineUri> parse_machine_uri(std::string_view text, std::string* 
 
 const char* scheme_name(UriScheme s);
 
-}  // namespace cloudrp::config
+}  // namespace cloudrp::protocol
