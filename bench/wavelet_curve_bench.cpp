@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "slicer/geometry/segment.h"
 #include "slicer/was/bspline_wavelets.h"
 #include "slicer/was/resample_loop.h"
 #include "slicer/was/segment_grid.h"
@@ -135,7 +136,8 @@ void BM_BaselineBruteForceDistances(benchmark::State& state) {
       double best = std::numeric_limits<double>::infinity();
       for (Index e = 0; e < n; ++e)
         best = std::min(best, cloudrp::point_segment_distance(p, poly.row(e).transpose(),
-                                                              poly.row((e + 1) % n).transpose()));
+                                                              poly.row((e + 1) % n).transpose(),
+                                                              cloudrp::DistanceRounding::from_start));
       worst = std::max(worst, best);
     }
     benchmark::DoNotOptimize(worst);

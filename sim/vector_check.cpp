@@ -8,6 +8,7 @@
 
 #include "slicer/geometry/region_index.h"
 #include "slicer/geometry/region_ops.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp::sim {
 
@@ -50,7 +51,7 @@ class SegmentGrid {
     for (int y = std::max(0, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y)
       for (int x = std::max(0, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x)
         for (const std::size_t i : cells_[static_cast<std::size_t>(y) * nx_ + x])
-          if (segment_distance2(q, segs_[i].a, segs_[i].b) <= r * r) return true;
+          if (point_segment_distance2(q, segs_[i].a, segs_[i].b, DistanceRounding::via_closest) <= r * r) return true;
     return false;
   }
 

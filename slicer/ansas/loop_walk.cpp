@@ -15,16 +15,6 @@ constexpr double kGapRatio = 10.0;  // a gap this many times the local spacing b
 
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-  const double v = cross2(b - a, c - a);
-  return (v > 0.0) - (v < 0.0);
-}
-
-bool on_segment(const Vec2& a, const Vec2& b, const Vec2& q) {
-  return std::min(a.x(), b.x()) <= q.x() && q.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= q.y() && q.y() <= std::max(a.y(), b.y());
-}
-
 // The point of the TLS line of lin closest to q.
 Vec2 snap(const Vec2& q, const Linearity& lin) {
   return lin.centroid + (q - lin.centroid).dot(lin.direction) * lin.direction;
@@ -44,21 +34,6 @@ int nearest_of(const std::vector<Vec2>& pts, const std::vector<int>& idx, const 
 }
 
 }  // namespace
-
-double segment_distance(const Vec2& q, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0.0 ? std::clamp((q - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (q - (a + t * ab)).norm();
-}
-
-bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
-            o4 = orient(c, d, b);
-  if (o1 != o2 && o3 != o4) return true;
-  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
-         (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
-}
 
 LoopWalk::LoopWalk(const RemainingSet& c, PointGrid& grid, const AnsasResolved& p,
                    AnsasStats& stats, SearchCounters& search)

@@ -14,14 +14,14 @@
 
 #include "slicer/ansas/ansas_contours.h"
 #include "slicer/ansas/find_neighbourhood.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp::ansas {
 
-// Euclidean distance from q to the segment [a, b] (a point if a == b), mm.
-double segment_distance(const Vec2& q, const Vec2& a, const Vec2& b);
-
-// True if the closed segments [a, b] and [c, d] share a point.
-bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
+// The walk's distances from a point to an edge, mm (slicer/geometry/segment.h).
+inline double segment_distance(const Vec2& q, const Vec2& a, const Vec2& b) {
+  return point_segment_distance(q, a, b, DistanceRounding::via_closest);
+}
 
 class LoopWalk {
  public:

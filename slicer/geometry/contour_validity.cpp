@@ -6,32 +6,17 @@
 #include <cmath>
 
 #include "slicer/geometry/clean_contours.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp {
 
 namespace {
-
-bool on_segment(const Point2& a, const Point2& b, const Point2& p) {
-  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
-         p.y <= std::max(a.y, b.y);
-}
 
 struct EdgeRef {
   std::uint32_t contour, index;  // edge from vertex index to index+1 (mod n)
 };
 
 }  // namespace
-
-bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
-  const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
-  if (o1 != o2 && o3 != o4) return true;
-  if (o1 == 0 && on_segment(a, b, c)) return true;
-  if (o2 == 0 && on_segment(a, b, d)) return true;
-  if (o3 == 0 && on_segment(c, d, a)) return true;
-  if (o4 == 0 && on_segment(c, d, b)) return true;
-  return false;
-}
 
 std::vector<std::string> contour_problems(const Paths& contours, std::size_t max_problems) {
   std::vector<std::string> out;

@@ -3,7 +3,7 @@
 // Valid means: every contour has >= 3 vertices and non-zero area; no contour touches or
 // crosses itself; no two contours touch or cross; outer loops (even nesting depth) are
 // counter-clockwise and holes (odd depth) clockwise, seen from +z. Exact: fixed-point
-// coordinates and 128-bit orientation predicates. Edges are bucketed in a grid so the
+// coordinates and 128-bit orientation predicates (segment.h). Edges are bucketed in a grid so the
 // pair tests stay near O(E) for well-spread contours.
 //
 // Returns one readable line per problem found (empty: valid), e.g.
@@ -18,8 +18,5 @@
 namespace cloudrp {
 
 std::vector<std::string> contour_problems(const Paths& contours, std::size_t max_problems = 20);
-
-// Do closed segments ab and cd intersect (touching included)? Exact.
-bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d);
 
 }  // namespace cloudrp

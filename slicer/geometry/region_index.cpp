@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slicer/geometry/segment.h"
+
 namespace cloudrp {
 
 namespace {
@@ -130,7 +132,7 @@ double RegionIndex::ring_min(const Eigen::Vector2d& q, int cx, int cy, int ring,
     const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
     for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
       const Edge& e = edges_[items_[k]];
-      best2 = std::min(best2, segment_distance2(q, e.a, e.b));
+      best2 = std::min(best2, point_segment_distance2(q, e.a, e.b, DistanceRounding::via_closest));
     }
   };
   if (ring == 0) {
@@ -160,7 +162,7 @@ double RegionIndex::boundary_distance(const Eigen::Vector2d& q, double cutoff) c
       const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
       for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
         const Edge& e = edges_[items_[k]];
-        const double d2 = segment_distance2(q, e.a, e.b);
+        const double d2 = point_segment_distance2(q, e.a, e.b, DistanceRounding::via_closest);
         if (d2 <= best2) {
           best2 = d2;
           found = true;

@@ -59,14 +59,4 @@ class RegionIndex {
   std::vector<std::uint8_t> centre_in_;  // inside state of each cell centre
 };
 
-// Distance (mm) from q to segment ab.
-inline double segment_distance2(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
-                                const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  double t = len2 > 0 ? (q - a).dot(ab) / len2 : 0.0;
-  t = t < 0 ? 0 : (t > 1 ? 1 : t);
-  return (a + t * ab - q).squaredNorm();
-}
-
 }  // namespace cloudrp

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "slicer/geometry/region_index.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp {
 
@@ -23,7 +23,7 @@ void dp(const std::vector<V>& p, std::size_t a, std::size_t b, double tol2,
     std::size_t w = i;
     for (std::size_t s = 1; s < len; ++s) {
       const std::size_t k = (i + s) % n;
-      const double d2 = segment_distance2(p[k], p[i], p[j]);
+      const double d2 = point_segment_distance2(p[k], p[i], p[j], DistanceRounding::via_closest);
       if (d2 > worst) {
         worst = d2;
         w = k;

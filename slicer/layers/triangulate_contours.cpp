@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "slicer/geometry/segment.h"
+
 namespace cloudrp {
 
 namespace {
@@ -19,9 +21,7 @@ int point_in_ring(const Point2& p, const Path& ring) {
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const Point2& a = ring[j];
     const Point2& b = ring[i];
-    if (orientation(a, b, p) == 0 && std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) &&
-        std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y))
-      return 0;
+    if (point_on_segment(a, b, p)) return 0;
     if ((a.y > p.y) != (b.y > p.y)) {
       // x of the edge at p.y compared with p.x, exactly: sign of cross(a, b, p) with the
       // edge oriented upward.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "slicer/geometry/segment.h"
 #include "slicer/was/segment_grid.h"
 
 namespace cloudrp {
@@ -56,7 +57,7 @@ std::vector<CurveVertex> extract_coefficients(const CoefficientLevels& L,
     link_fixed_pairs();
     const auto final_edge = [&](Index a, Index b) { return b == next(a) && at(a).linked_next; };
     const auto near_edge = [&](const Eigen::Vector2d& q, Index a, Index b) {
-      return point_segment_distance(q, at(a).p, at(b).p) <= tol;
+      return point_segment_distance(q, at(a).p, at(b).p, DistanceRounding::from_start) <= tol;
     };
     const auto near_polyline = [&](const Eigen::Vector2d& q, Index a) {
       return near_edge(q, prev(a), a) || near_edge(q, a, next(a));

@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "slicer/geometry/segment.h"
 #include "slicer/was/segment_grid.h"
 
 namespace cloudrp {
@@ -122,12 +123,12 @@ std::vector<char> PolygonRefiner::simplify_pass(double delta, const std::vector<
       if (removed[uv] || keep[uv]) continue;
       const auto u = static_cast<std::size_t>(prev[uv]), w = static_cast<std::size_t>(next[uv]);
       const Eigen::Vector2d &pu = poly_[u].p, &pw = poly_[w].p;
-      if (point_segment_distance(poly_[uv].p, pu, pw) > delta) continue;
+      if (point_segment_distance(poly_[uv].p, pu, pw, DistanceRounding::from_start) > delta) continue;
       bool ok = true;
       trial.clear();
       for (const auto* list : {&on_edge[u], &on_edge[uv]}) {
         for (const Index i : *list) {
-          const double d = point_segment_distance(data_.row(i).transpose(), pu, pw);
+          const double d = point_segment_distance(data_.row(i).transpose(), pu, pw, DistanceRounding::from_start);
           if (d > std::max(tol_, dist[static_cast<std::size_t>(i)])) { ok = false; break; }
           trial.push_back(d);
         }

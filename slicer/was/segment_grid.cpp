@@ -5,41 +5,14 @@
 #include <cmath>
 
 #include "slicer/geometry/coord.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp {
 namespace {
 
 using Index = Eigen::Index;
 
-// Exact segment intersection (touching counts) on integer coordinates.
-bool on_segment(const Point2& a, const Point2& b, const Point2& p) {
-  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
-         p.y <= std::max(a.y, b.y);
-}
-
-bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
-  const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
-  if (o1 * o2 < 0 && o3 * o4 < 0) return true;  // proper crossing
-  if (o1 == 0 && on_segment(a, b, c)) return true;
-  if (o2 == 0 && on_segment(a, b, d)) return true;
-  if (o3 == 0 && on_segment(c, d, a)) return true;
-  if (o4 == 0 && on_segment(c, d, b)) return true;
-  return false;
-}
-
 }  // namespace
-
-double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                              const Eigen::Vector2d& b) {
-  // Plain scalars: this is the innermost loop of every distance query.
-  const double abx = b.x() - a.x(), aby = b.y() - a.y();
-  const double apx = p.x() - a.x(), apy = p.y() - a.y();
-  const double len2 = abx * abx + aby * aby;
-  const double t = len2 > 0.0 ? std::clamp((apx * abx + apy * aby) / len2, 0.0, 1.0) : 0.0;
-  const double dx = apx - t * abx, dy = apy - t * aby;
-  return std::sqrt(dx * dx + dy * dy);  // not hypot: mm-sized values, and hypot is slow
-}
 
 SegmentGrid::SegmentGrid(const Eigen::MatrixX2d& vertices, bool closed)
     : v_(vertices), closed_(closed) {

@@ -10,7 +10,7 @@
 // nearest(): the exact nearest edge (ring search, stops once no unvisited cell can hold a
 // nearer edge): O(1) expected for a query near the polygon. edges_within(): every edge at
 // distance <= radius. crossings(): pairs of edges (i < j, not consecutive) that intersect
-// or touch, decided exactly on the vertices rounded to coord_t nanometres (coord.h
+// or touch, decided exactly on the vertices rounded to coord_t nanometres (segment.h
 // predicates); consecutive edges that fold back onto each other are not reported.
 // All queries are const and thread-safe. Throws std::range_error (coord.h) from
 // crossings() if a vertex is beyond kMaxCoordMm.
@@ -22,11 +22,9 @@
 #include <utility>
 #include <vector>
 
-namespace cloudrp {
+#include "slicer/geometry/segment.h"
 
-// Distance from p to the segment [a, b] (to a when a == b), mm.
-double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                              const Eigen::Vector2d& b);
+namespace cloudrp {
 
 class SegmentGrid {
  public:
@@ -44,7 +42,7 @@ class SegmentGrid {
   Eigen::Vector2d edge_start(Eigen::Index e) const { return v_.row(e).transpose(); }
   Eigen::Vector2d edge_end(Eigen::Index e) const { return v_.row((e + 1) % v_.rows()).transpose(); }
   double edge_distance(Eigen::Index e, const Eigen::Vector2d& p) const {
-    return point_segment_distance(p, edge_start(e), edge_end(e));
+    return point_segment_distance(p, edge_start(e), edge_end(e), DistanceRounding::from_start);
   }
 
  private:

@@ -1,7 +1,6 @@
-// contour_problems and segments_intersect (slicer/geometry/contour_validity.h): exact cases
-// (touching at a vertex, collinear overlap, folds, wrong orientation, a hole outside,
-// valid nested sets), segments_intersect against a brute-force rational check, and the
-// bucketed pair test against all pairs.
+// contour_problems (slicer/geometry/contour_validity.h): exact cases (touching at a
+// vertex, collinear overlap, folds, wrong orientation, a hole outside, valid nested sets),
+// and the bucketed pair test against all pairs (test::bf_segments_intersect).
 #include "slicer/geometry/contour_validity.h"
 
 #include <gtest/gtest.h>
@@ -25,93 +24,6 @@ Path ints(std::initializer_list<std::pair<coord_t, coord_t>> v, coord_t scale = 
   Path p;
   for (auto [x, y] : v) p.push_back({x * scale, y * scale});
   return p;
-}
-
-int128_t cross(coord_t ux, coord_t uy, coord_t vx, coord_t vy) {
-  return static_cast<int128_t>(ux) * vy - static_cast<int128_t>(uy) * vx;
-}
-int128_t dot(coord_t ux, coord_t uy, coord_t vx, coord_t vy) {
-  return static_cast<int128_t>(ux) * vx + static_cast<int128_t>(uy) * vy;
-}
-
-// Is p on the closed segment cd? (p = c + t (d - c), t in [0, 1], exactly)
-bool point_on(const Point2& p, const Point2& c, const Point2& d) {
-  const coord_t sx = d.x - c.x, sy = d.y - c.y, wx = p.x - c.x, wy = p.y - c.y;
-  if (sx == 0 && sy == 0) return p == c;
-  if (cross(sx, sy, wx, wy) != 0) return false;
-  const int128_t t = dot(wx, wy, sx, sy);
-  return t >= 0 && t <= dot(sx, sy, sx, sy);
-}
-
-// The segments share a point iff a + s (b - a) = c + t (d - c) for some s, t in [0, 1]:
-// solved by Cramer's rule in exact rationals (numerator / denominator, 128-bit), with the
-// parallel and degenerate cases by projection.
-bool rational_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const coord_t rx = b.x - a.x, ry = b.y - a.y, sx = d.x - c.x, sy = d.y - c.y;
-  const coord_t wx = c.x - a.x, wy = c.y - a.y;
-  int128_t den = cross(rx, ry, sx, sy);
-  if (den != 0) {
-    int128_t sn = cross(wx, wy, sx, sy), tn = cross(wx, wy, rx, ry);
-    if (den < 0) den = -den, sn = -sn, tn = -tn;
-    return sn >= 0 && sn <= den && tn >= 0 && tn <= den;
-  }
-  if (rx == 0 && ry == 0) return point_on(a, c, d);
-  if (sx == 0 && sy == 0) return point_on(c, a, b);
-  if (cross(rx, ry, wx, wy) != 0) return false;  // parallel, not on one line
-  // One line: project both onto ab's direction and overlap the parameter intervals.
-  const int128_t len2 = dot(rx, ry, rx, ry);
-  const int128_t t0 = dot(wx, wy, rx, ry), t1 = dot(d.x - a.x, d.y - a.y, rx, ry);
-  return std::max(t0, t1) >= 0 && std::min(t0, t1) <= len2;
-}
-
-TEST(SegmentsIntersect, MatchesTheRationalCheckOnASmallLattice) {
-  // Coordinates from {-3..3}: many collinear, touching and degenerate configurations.
-  Rng rng{1};
-  int hits = 0;
-  for (int i = 0; i < 200000; ++i) {
-    auto pt = [&] { return Point2{rng.integer(-3, 3), rng.integer(-3, 3)}; };
-    const Point2 a = pt(), b = pt(), c = pt(), d = pt();
-    const bool want = rational_intersect(a, b, c, d);
-    hits += want;
-    ASSERT_EQ(segments_intersect(a, b, c, d), want)
-        << a.x << "," << a.y << " " << b.x << "," << b.y << " / " << c.x << "," << c.y << " "
-        << d.x << "," << d.y;
-  }
-  EXPECT_GT(hits, 20000);  // both answers well represented
-  EXPECT_LT(hits, 180000);
-}
-
-TEST(SegmentsIntersect, MatchesTheRationalCheckAtFullCoordinateRange) {
-  // |coordinate| up to kMaxCoordMm (1e12 nm), with near-touching configurations made by
-  // putting c on ab (rounded) and nudging it by a few nm.
-  Rng rng{2};
-  const coord_t big = to_coord(kMaxCoordMm);
-  for (int i = 0; i < 50000; ++i) {
-    auto pt = [&] { return Point2{rng.integer(-big, big), rng.integer(-big, big)}; };
-    const Point2 a = pt(), b = pt(), d = pt();
-    Point2 c = pt();
-    if (i % 2) {
-      const double t = rng.uniform();
-      c = {a.x + static_cast<coord_t>(t * static_cast<double>(b.x - a.x)) + rng.integer(-2, 2),
-           a.y + static_cast<coord_t>(t * static_cast<double>(b.y - a.y)) + rng.integer(-2, 2)};
-    }
-    ASSERT_EQ(segments_intersect(a, b, c, d), rational_intersect(a, b, c, d)) << i;
-    ASSERT_EQ(segments_intersect(c, d, a, b), rational_intersect(a, b, c, d)) << i;
-  }
-}
-
-TEST(SegmentsIntersect, ExactCases) {
-  const Point2 o{0, 0}, x{10, 0}, y{0, 10}, xy{10, 10};
-  EXPECT_TRUE(segments_intersect(o, xy, x, y));                 // proper crossing
-  EXPECT_TRUE(segments_intersect(o, x, x, xy));                 // shared end point
-  EXPECT_TRUE(segments_intersect(o, x, {5, 0}, {5, 5}));        // T: end on the interior
-  EXPECT_TRUE(segments_intersect(o, x, {5, 0}, {15, 0}));       // collinear overlap
-  EXPECT_TRUE(segments_intersect(o, x, {10, 0}, {15, 0}));      // collinear, touching ends
-  EXPECT_FALSE(segments_intersect(o, x, {11, 0}, {15, 0}));     // collinear, 1 nm gap
-  EXPECT_FALSE(segments_intersect(o, x, {0, 1}, {10, 1}));      // parallel, 1 nm apart
-  EXPECT_FALSE(segments_intersect(o, x, {5, 1}, {5, 10}));      // T stopping 1 nm short
-  EXPECT_TRUE(segments_intersect({3, 0}, {3, 0}, o, x));        // a point on the segment
-  EXPECT_FALSE(segments_intersect({3, 1}, {3, 1}, o, x));
 }
 
 bool has(const std::vector<std::string>& probs, const std::string& needle) {
@@ -218,7 +130,7 @@ std::set<std::pair<int, int>> touching_pairs(const Paths& c) {
     for (std::size_t j = i + 1; j < c.size(); ++j)
       for (std::size_t e = 0; e < c[i].size(); ++e)
         for (std::size_t f = 0; f < c[j].size(); ++f)
-          if (rational_intersect(c[i][e], c[i][(e + 1) % c[i].size()], c[j][f], c[j][(f + 1) % c[j].size()]))
+          if (test::bf_segments_intersect(c[i][e], c[i][(e + 1) % c[i].size()], c[j][f], c[j][(f + 1) % c[j].size()]))
             out.insert({static_cast<int>(i), static_cast<int>(j)});
   return out;
 }

@@ -87,6 +87,42 @@ inline std::vector<Eigen::Vector2d> loop_mm(const Path& p) {
   return l;
 }
 
+// ---- exact segment predicates, from the definition --------------------------------------
+
+// Is p on the closed segment cd? (p = c + t (d - c), t in [0, 1], exactly, 128-bit)
+inline bool bf_point_on_segment(const Point2& p, const Point2& c, const Point2& d) {
+  const auto cross = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vy - uy * vx; };
+  const auto dot = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vx + uy * vy; };
+  const coord_t sx = d.x - c.x, sy = d.y - c.y, wx = p.x - c.x, wy = p.y - c.y;
+  if (sx == 0 && sy == 0) return p == c;
+  if (cross(sx, sy, wx, wy) != 0) return false;
+  const int128_t t = dot(wx, wy, sx, sy);
+  return t >= 0 && t <= dot(sx, sy, sx, sy);
+}
+
+// The closed segments ab and cd share a point iff a + s (b - a) = c + t (d - c) for some
+// s, t in [0, 1]: solved by Cramer's rule in exact rationals (numerator / denominator,
+// 128-bit), with the parallel and degenerate cases by projection.
+inline bool bf_segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  const auto cross = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vy - uy * vx; };
+  const auto dot = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vx + uy * vy; };
+  const coord_t rx = b.x - a.x, ry = b.y - a.y, sx = d.x - c.x, sy = d.y - c.y;
+  const coord_t wx = c.x - a.x, wy = c.y - a.y;
+  int128_t den = cross(rx, ry, sx, sy);
+  if (den != 0) {
+    int128_t sn = cross(wx, wy, sx, sy), tn = cross(wx, wy, rx, ry);
+    if (den < 0) den = -den, sn = -sn, tn = -tn;
+    return sn >= 0 && sn <= den && tn >= 0 && tn <= den;
+  }
+  if (rx == 0 && ry == 0) return bf_point_on_segment(a, c, d);
+  if (sx == 0 && sy == 0) return bf_point_on_segment(c, a, b);
+  if (cross(rx, ry, wx, wy) != 0) return false;  // parallel, not on one line
+  // One line: project both onto ab's direction and overlap the parameter intervals.
+  const int128_t len2 = dot(rx, ry, rx, ry);
+  const int128_t t0 = dot(wx, wy, rx, ry), t1 = dot(d.x - a.x, d.y - a.y, rx, ry);
+  return std::max(t0, t1) >= 0 && std::min(t0, t1) <= len2;
+}
+
 // ---- planar brute force ----------------------------------------------------------------
 
 // Distance (mm) from q to the closed segment ab: the foot of the perpendicular if it falls
