@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "slicer/ansas/ansas_contours.h"
@@ -14,7 +15,6 @@
 namespace {
 
 using V2 = Eigen::Vector2d;
-constexpr double kPi = 3.14159265358979323846;
 
 struct Rng {
   std::uint64_t s;
@@ -53,7 +53,7 @@ std::vector<V2> circle_band(int n) {
   const double r = 2.0 * n / 10000.0;
   std::vector<V2> c;
   for (int i = 0; i < 4096; ++i)
-    c.push_back(r * V2(std::cos(2 * kPi * i / 4096), std::sin(2 * kPi * i / 4096)));
+    c.push_back(r * V2(std::cos(2 * std::numbers::pi * i / 4096), std::sin(2 * std::numbers::pi * i / 4096)));
   return sample_closed(c, n, 0.0, 0.03, 1);
 }
 
@@ -62,7 +62,7 @@ std::vector<V2> circle_band_10k() { return circle_band(10000); }
 std::vector<V2> trihedron_layer() {
   std::vector<V2> tri;
   for (int k = 0; k < 3; ++k)
-    tri.push_back(V2(std::cos(kPi / 2 + 2 * kPi * k / 3), std::sin(kPi / 2 + 2 * kPi * k / 3)));
+    tri.push_back(V2(std::cos(std::numbers::pi / 2 + 2 * std::numbers::pi * k / 3), std::sin(std::numbers::pi / 2 + 2 * std::numbers::pi * k / 3)));
   return sample_closed(tri, 2510, 0.01, 0.0, 2);
 }
 

@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -86,7 +87,7 @@ LayerStack job_of(std::size_t layers, std::size_t vertices) {
     Path p;
     const double r = 20.0 + static_cast<double>(i % 7);
     for (std::size_t k = 0; k < vertices; ++k) {
-      const double t = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(vertices);
+      const double t = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(vertices);
       p.push_back(to_point(100.0 + r * std::cos(t), 100.0 + r * std::sin(t)));
     }
     l.contours.push_back({std::move(p), 1});

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -167,7 +168,7 @@ AnsasResolved resolve_ansas_params(const std::vector<Vec2>& pts, double epsilon,
   r.link_distance = p.link_distance ? *p.link_distance : std::max(r.initial_radius, 4.0 * sp);
   r.accept_distance = p.accept_fraction * epsilon;
   r.sweep_radius = p.sweep_fraction * epsilon;
-  r.cos_corner = std::cos(p.corner_angle_deg * 3.14159265358979323846 / 180.0);
+  r.cos_corner = std::cos(p.corner_angle_deg * std::numbers::pi / 180.0);
   r.max_iterations = p.max_iterations;
   r.seed = p.seed;
   if (p.rho_low) {

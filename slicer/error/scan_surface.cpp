@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -160,7 +161,7 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   cb /= static_cast<double>(nb);
   if (na >= 2) {
     std::sort(angle, angle + na);
-    double gap = angle[0] + 2.0 * M_PI - angle[na - 1];
+    double gap = angle[0] + 2.0 * std::numbers::pi - angle[na - 1];
     double mid = angle[na - 1] + 0.5 * gap;  // the gap's bisector
     for (std::size_t j = 1; j < na; ++j)
       if (angle[j] - angle[j - 1] > gap) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace cloudrp {
@@ -28,7 +29,7 @@ BuildFrame build_frame(const CloudPoints& points, const Eigen::Vector3d& directi
   if (d.isApprox(z, 1e-15)) {
     f.rotation.setIdentity();
   } else if (d.isApprox(-z, 1e-12)) {
-    f.rotation = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    f.rotation = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   } else {
     f.rotation = Eigen::Quaterniond::FromTwoVectors(d, z).toRotationMatrix();
   }

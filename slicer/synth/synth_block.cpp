@@ -18,12 +18,11 @@ struct Rect {
   bool minus_hole;      // a horizontal face the hole passes through
 };
 
-constexpr double kPi = std::numbers::pi;
 constexpr double r = kBlockHoleRadius;
 
 double rect_area(const Rect& f) {
   double a = (f.hi[0] - f.lo[0]) * (f.hi[1] - f.lo[1]);
-  if (f.minus_hole) a -= kPi * r * r;
+  if (f.minus_hole) a -= std::numbers::pi * r * r;
   return a;
 }
 
@@ -42,7 +41,7 @@ CloudPoints synth_block(const BlockParams& p) {
       {0, 4.0, {0, 0}, {3, 1}, false},       // right, base part
       {0, 4.0, {1.5, 1}, {3, 2}, false},     // right, step part
   }};
-  const double wall_area = 2 * kPi * r * 1.0;
+  const double wall_area = 2 * std::numbers::pi * r * 1.0;
   std::array<double, 11> cum{};
   double total = 0;
   for (std::size_t i = 0; i < rects.size(); ++i) cum[i] = (total += rect_area(rects[i]));
@@ -56,7 +55,7 @@ CloudPoints synth_block(const BlockParams& p) {
     while (face < rects.size() && pick >= cum[face]) ++face;
     double q[3];
     if (face == rects.size()) {  // the hole's wall
-      const double t = 2 * kPi * rnd.unit();
+      const double t = 2 * std::numbers::pi * rnd.unit();
       q[0] = kBlockHoleX + r * std::cos(t);
       q[1] = kBlockHoleY + r * std::sin(t);
       q[2] = rnd.unit();

@@ -14,7 +14,6 @@ namespace {
 
 using V3 = Eigen::Vector3d;
 using M3 = Eigen::Matrix3d;
-constexpr double kPi = std::numbers::pi;
 
 struct Primitive {
   bool capsule = false;
@@ -42,7 +41,7 @@ struct Primitive {
 };
 
 M3 rot_axis(const V3& axis, double deg) {
-  return Eigen::AngleAxisd(deg * kPi / 180.0, axis.normalized()).toRotationMatrix();
+  return Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, axis.normalized()).toRotationMatrix();
 }
 
 Primitive ellipsoid(V3 c, V3 radii, M3 rot = M3::Identity()) {
@@ -57,12 +56,12 @@ Primitive ellipsoid(V3 c, V3 radii, M3 rot = M3::Identity()) {
     const double z = -1.0 + (i + 0.5) * 2.0 / nz;
     const double s = std::sqrt(1 - z * z);
     for (int j = 0; j < nphi; ++j) {
-      const double ph = (j + 0.5) * 2 * kPi / nphi;
+      const double ph = (j + 0.5) * 2 * std::numbers::pi / nphi;
       const V3 u(s * std::cos(ph), s * std::sin(ph), z);
       sum += (u.array() / radii.array()).matrix().norm();
     }
   }
-  p.area = radii.prod() * sum * (2.0 / nz) * (2 * kPi / nphi);
+  p.area = radii.prod() * sum * (2.0 / nz) * (2 * std::numbers::pi / nphi);
   return p;
 }
 
@@ -72,7 +71,7 @@ Primitive capsule(V3 a, V3 b, double r) {
   p.a = a;
   p.b = b;
   p.r = r;
-  p.area = 2 * kPi * r * (b - a).norm() + 4 * kPi * r * r;
+  p.area = 2 * std::numbers::pi * r * (b - a).norm() + 4 * std::numbers::pi * r * r;
   return p;
 }
 
@@ -97,7 +96,7 @@ const std::vector<Primitive>& cow_primitives() {
 
 V3 unit_vector(UniformRandom& rnd) {
   const double z = rnd.uniform(-1.0, 1.0);
-  const double ph = 2 * kPi * rnd.unit();
+  const double ph = 2 * std::numbers::pi * rnd.unit();
   const double s = std::sqrt(std::max(0.0, 1 - z * z));
   return {s * std::cos(ph), s * std::sin(ph), z};
 }
@@ -107,11 +106,11 @@ V3 sample_on(const Primitive& p, UniformRandom& rnd) {
     const V3 ab = p.b - p.a;
     const double len = ab.norm();
     const V3 axis = ab / len;
-    const double side = 2 * kPi * p.r * len;
+    const double side = 2 * std::numbers::pi * p.r * len;
     if (rnd.unit() * p.area < side) {
       // A frame around the axis.
       const V3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
-      const double t = rnd.unit() * len, ph = 2 * kPi * rnd.unit();
+      const double t = rnd.unit() * len, ph = 2 * std::numbers::pi * rnd.unit();
       return p.a + t * axis + p.r * (std::cos(ph) * e1 + std::sin(ph) * e2);
     }
     const V3 u = unit_vector(rnd);

@@ -21,7 +21,7 @@ Eigen::Matrix3d rot_y(double deg) {
 }  // namespace
 
 CloudPoints synth_four_spheres(const FourSpheresParams& p) {
-  constexpr double pi = std::numbers::pi;
+  using std::numbers::pi;
   UniformRandom rnd(p.seed);
   std::vector<Eigen::Vector3d> pts;
   std::vector<int> surface;  // 0 = big sphere, 1..3 = domes

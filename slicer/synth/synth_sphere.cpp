@@ -9,7 +9,7 @@
 namespace cloudrp {
 
 CloudPoints synth_sphere(const SphereParams& p) {
-  constexpr double pi = std::numbers::pi;
+  using std::numbers::pi;
   const std::size_t nb = param_steps(-pi / 2, pi / 2, p.beta_step);
   const std::size_t na = param_steps(0.0, 2 * pi, p.alpha_step);
   UniformRandom rnd(p.seed);

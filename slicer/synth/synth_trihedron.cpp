@@ -10,7 +10,7 @@
 namespace cloudrp {
 
 CloudPoints synth_trihedron(const TrihedronParams& p) {
-  constexpr double pi = std::numbers::pi;
+  using std::numbers::pi;
   UniformRandom rnd(p.seed);
   std::vector<Eigen::Vector3d> pts;
 

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "slicer/layers/write_cli.h"
@@ -20,7 +21,6 @@ namespace cloudrp {
 namespace {
 
 namespace fs = std::filesystem;
-using test::kPi;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -39,17 +39,17 @@ class Check : public ::testing::Test {
     // Radius 5, height 4, closed, points 0.08 mm apart.
     std::ofstream xyz(dir_ / "cyl.xyz");
     const double step = 0.08, R = 5, H = 4;
-    const int na = static_cast<int>(std::ceil(2 * kPi * R / step));
+    const int na = static_cast<int>(std::ceil(2 * std::numbers::pi * R / step));
     for (int j = 0; j <= static_cast<int>(H / step); ++j)
       for (int i = 0; i < na; ++i) {
-        const double a = 2 * kPi * (i + 0.5 * (j % 2)) / na;
+        const double a = 2 * std::numbers::pi * (i + 0.5 * (j % 2)) / na;
         xyz << R * std::cos(a) << " " << R * std::sin(a) << " " << j * step << "\n";
       }
     for (double z : {0.0, H})
       for (double r = 0.5 * step; r < R; r += step) {
-        const int n = std::max(6, static_cast<int>(std::ceil(2 * kPi * r / step)));
+        const int n = std::max(6, static_cast<int>(std::ceil(2 * std::numbers::pi * r / step)));
         for (int i = 0; i < n; ++i)
-          xyz << r * std::cos(2 * kPi * i / n) << " " << r * std::sin(2 * kPi * i / n) << " " << z << "\n";
+          xyz << r * std::cos(2 * std::numbers::pi * i / n) << " " << r * std::sin(2 * std::numbers::pi * i / n) << " " << z << "\n";
       }
   }
   void write_stack(const std::string& name, bool empty_middle) {

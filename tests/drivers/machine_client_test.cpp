@@ -7,6 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <numbers>
+
 #include "config/machine_profile.h"
 #include "drivers/in_process_link.h"
 #include "drivers/protocol/crc32.h"
@@ -396,8 +399,8 @@ TEST(MachineClient, ALargeLayerTravelsInManyChunks) {
   p.thickness_nm = 100'000;
   std::vector<protocol::Vertex> loop;
   for (int i = 0; i < 5000; ++i)  // a 5000-gon
-    loop.push_back({static_cast<std::int32_t>(50e6 + 40e6 * std::cos(i * 2 * M_PI / 5000)),
-                    static_cast<std::int32_t>(50e6 + 40e6 * std::sin(i * 2 * M_PI / 5000))});
+    loop.push_back({static_cast<std::int32_t>(50e6 + 40e6 * std::cos(i * 2 * std::numbers::pi / 5000)),
+                    static_cast<std::int32_t>(50e6 + 40e6 * std::sin(i * 2 * std::numbers::pi / 5000))});
   p.loops.push_back(loop);
   m.begin_job(1, 1, 1);
   const SendResult r = m.send_layer(0, p);

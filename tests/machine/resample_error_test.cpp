@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "machine/drop_platform_layer.h"
 #include "slicer/cloud/read_cloud.h"
@@ -27,7 +28,7 @@ LayerStack sphere_job(std::size_t n) {
   std::vector<double> w;
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    w.push_back(0.3 + std::sin(M_PI * (static_cast<double>(i) + 0.5) / static_cast<double>(n)));
+    w.push_back(0.3 + std::sin(std::numbers::pi * (static_cast<double>(i) + 0.5) / static_cast<double>(n)));
     sum += w.back();
   }
   LayerStack s;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <vector>
 
 #include "slicer/layers/layer_stack.h"
@@ -14,7 +15,7 @@ inline Path circle(double cx, double cy, double r, std::size_t n) {
   Path p;
   p.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(n);
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
     p.push_back(to_point(cx + r * std::cos(a), cy + r * std::sin(a)));
   }
   return p;
@@ -44,7 +45,7 @@ inline LayerStack stack_of(const std::vector<double>& thicknesses, double z_plat
 inline LayerStack variable_stack(std::size_t n, double t_min, double t_max) {
   std::vector<double> t;
   for (std::size_t i = 0; i < n; ++i) {
-    const double u = std::sin(M_PI * (static_cast<double>(i) + 0.5) / static_cast<double>(n));
+    const double u = std::sin(std::numbers::pi * (static_cast<double>(i) + 0.5) / static_cast<double>(n));
     t.push_back(t_min + (t_max - t_min) * u);
   }
   return stack_of(t);

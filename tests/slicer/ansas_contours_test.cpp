@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,6 @@ namespace {
 
 using V2 = Eigen::Vector2d;
 using Loops = std::vector<std::vector<V2>>;
-using test::kPi;
 using test::Rng;  // splitmix64: the same numbers on every platform
 
 // n points along a closed polygon (or a fine polygon approximating a curve), stratified
@@ -50,14 +50,14 @@ std::vector<V2> sample_closed(const std::vector<V2>& poly, int n, double xy, dou
 std::vector<V2> circle_poly(const V2& c, double r, int m = 2048) {
   std::vector<V2> p;
   for (int i = 0; i < m; ++i) {
-    const double a = 2.0 * kPi * i / m;
+    const double a = 2.0 * std::numbers::pi * i / m;
     p.push_back(c + r * V2(std::cos(a), std::sin(a)));
   }
   return p;
 }
 
 std::vector<V2> rotated(std::vector<V2> p, double deg) {
-  const double a = deg * kPi / 180.0, c = std::cos(a), s = std::sin(a);
+  const double a = deg * std::numbers::pi / 180.0, c = std::cos(a), s = std::sin(a);
   for (auto& q : p) q = V2(c * q.x() - s * q.y(), s * q.x() + c * q.y());
   return p;
 }
@@ -181,7 +181,7 @@ TEST(AnsasContours, NoisyCircleRadius2) {
   Rng rng{11};
   const double eps = 0.08;
   const auto pts = sample_closed(circle_poly({0, 0}, 2.0), 3000, 0.01, 0.0, rng);
-  const auto r = ansas_contours(pts, eps, 4.0 * kPi / 3000);
+  const auto r = ansas_contours(pts, eps, 4.0 * std::numbers::pi / 3000);
   expect_tolerance_count_simple("circle r2", pts, eps, r, 1);
   // A circle needs no corner handling and no splitting fallback.
   EXPECT_EQ(r.stats.fallback_splits, 0);
@@ -205,7 +205,7 @@ TEST(AnsasContours, TrihedronSectionWithDefaultParameters) {
   const double eps = 0.05;
   std::vector<V2> tri;
   for (int k = 0; k < 3; ++k) {
-    const double a = kPi / 2 + 2.0 * kPi * k / 3;
+    const double a = std::numbers::pi / 2 + 2.0 * std::numbers::pi * k / 3;
     tri.push_back(V2(std::cos(a), std::sin(a)));
   }
   const auto pts = sample_closed(tri, 2510, 0.01, 0.0, rng);
@@ -221,7 +221,7 @@ TEST(AnsasContours, ConcentricCirclesGiveOuterLoopAndHole) {
   auto pts = sample_closed(circle_poly({0, 0}, 2.0), 3000, 0.01, 0.0, rng);
   const auto inner = sample_closed(circle_poly({0, 0}, 1.6), 2400, 0.01, 0.0, rng);
   pts.insert(pts.end(), inner.begin(), inner.end());
-  const auto r = ansas_contours(pts, eps, 4.0 * kPi / 3000);
+  const auto r = ansas_contours(pts, eps, 4.0 * std::numbers::pi / 3000);
   expect_tolerance_count_simple("concentric", pts, eps, r, 2);
   // No loop jumps between the two: each lies wholly on one circle.
   for (const auto& l : r.loops) {
@@ -239,7 +239,7 @@ TEST(AnsasContours, ThreeSeparateDisks) {
     const auto p = sample_closed(circle_poly(c, 0.8), 1500, 0.01, 0.0, rng);
     pts.insert(pts.end(), p.begin(), p.end());
   }
-  const auto r = ansas_contours(pts, eps, 2.0 * kPi * 0.8 / 1500);
+  const auto r = ansas_contours(pts, eps, 2.0 * std::numbers::pi * 0.8 / 1500);
   expect_tolerance_count_simple("three disks", pts, eps, r, 3);
   for (const auto& l : r.loops) {
     V2 m = V2::Zero();
@@ -282,9 +282,9 @@ TEST(AnsasContours, ThinBandAlongXAxisBehavesLikeTheRotatedOne) {
 TEST(AnsasContours, SparseLoopWithSpacingComparableToTolerance) {
   Rng rng{17};
   const double eps = 0.08;
-  const int n = static_cast<int>(2.0 * kPi * 2.0 / eps);  // spacing = eps
+  const int n = static_cast<int>(2.0 * std::numbers::pi * 2.0 / eps);  // spacing = eps
   const auto pts = sample_closed(circle_poly({0, 0}, 2.0), n, 0.005, 0.0, rng);
-  const auto r = ansas_contours(pts, eps, 2.0 * kPi * 2.0 / n);
+  const auto r = ansas_contours(pts, eps, 2.0 * std::numbers::pi * 2.0 / n);
   expect_tolerance_count_simple("sparse", pts, eps, r, 1);
 }
 
@@ -294,7 +294,7 @@ TEST(AnsasContours, DenseNoisyBandOfHalfWidthPoint4Eps) {
   // An ellipse-like curve (varying curvature) as a band of half-width 0.4 eps.
   std::vector<V2> curve;
   for (int i = 0; i < 2048; ++i) {
-    const double a = 2.0 * kPi * i / 2048;
+    const double a = 2.0 * std::numbers::pi * i / 2048;
     curve.push_back(V2(2.5 * std::cos(a), 1.5 * std::sin(a)));
   }
   const auto pts = sample_closed(curve, 10000, 0.0, 0.4 * eps, rng);
@@ -312,7 +312,7 @@ TEST(AnsasContours, IsolatedNoisePointsAreReportedNotLooped) {
   for (int k = 0; k < 6; ++k) pts.push_back(V2(3.0 + rng.uniform(), rng.sym(3.0)));  // outside
   for (int k = 0; k < 60; ++k)  // a straight scratch: linear, but no loop
     pts.push_back(V2(-0.5 + 0.005 * k, 0.3 + rng.sym(0.005)));
-  const auto r = ansas_contours(pts, eps, 4.0 * kPi / 3000);
+  const auto r = ansas_contours(pts, eps, 4.0 * std::numbers::pi / 3000);
   ASSERT_EQ(r.loops.size(), 1u) << describe(r);
   const std::vector<V2> curve_pts(pts.begin(), pts.begin() + static_cast<long>(on_curve));
   EXPECT_LE(worst_distance(curve_pts, r.loops), eps);
@@ -327,7 +327,7 @@ std::vector<V2> trihedron_points(std::uint64_t seed, std::vector<V2>* corners = 
   Rng rng{seed};
   std::vector<V2> tri;
   for (int k = 0; k < 3; ++k) {
-    const double a = kPi / 2 + 2.0 * kPi * k / 3;
+    const double a = std::numbers::pi / 2 + 2.0 * std::numbers::pi * k / 3;
     tri.push_back(V2(std::cos(a), std::sin(a)));
   }
   if (corners) *corners = tri;
@@ -365,7 +365,7 @@ TEST(AnsasContours, StarWithAcuteConvexAndConcaveCorners) {
   Rng rng{30};
   std::vector<V2> star;
   for (int k = 0; k < 10; ++k) {
-    const double a = kPi / 2 + 2.0 * kPi * k / 10;
+    const double a = std::numbers::pi / 2 + 2.0 * std::numbers::pi * k / 10;
     star.push_back((k % 2 ? 0.8 : 2.0) * V2(std::cos(a), std::sin(a)));
   }
   const auto pts = sample_closed(star, 6000, 0.01, 0.0, rng);

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <numeric>
 #include <vector>
 
@@ -15,13 +16,12 @@
 namespace cloudrp::ansas {
 namespace {
 
-using test::kPi;
 using test::Rng;  // splitmix64: the same numbers on every platform
 
 // A straight band through the origin at angle deg: half-length r, half-width h, uniform.
 std::vector<Vec2> band(double deg, double r, double h, int n, std::uint64_t seed) {
   Rng rng{seed};
-  const double a = deg * kPi / 180.0;
+  const double a = deg * std::numbers::pi / 180.0;
   const Vec2 t(std::cos(a), std::sin(a)), nrm(-t.y(), t.x());
   std::vector<Vec2> p;
   for (int i = 0; i < n; ++i) p.push_back(rng.sym(r) * t + rng.sym(h) * nrm);
@@ -38,7 +38,7 @@ TEST(AnsasLinearity, RhoStarIsRotationInvariant) {
   const auto base = band(0.0, 1.0, 0.05, 4000, 1);
   const double rho0 = linearity(base, all(base)).rho_star;
   for (double deg : {10.0, 30.0, 45.0, 60.0, 90.0, 135.0, 200.0}) {
-    const double a = deg * kPi / 180.0;
+    const double a = deg * std::numbers::pi / 180.0;
     std::vector<Vec2> rot;
     for (const auto& q : base)
       rot.push_back(Vec2(std::cos(a) * q.x() - std::sin(a) * q.y(),
@@ -113,7 +113,7 @@ TEST(AnsasLinearity, LineThroughAPointMinimisesTheOrthogonalResidual) {
   };
   const double best = cost(d);
   for (int k = 0; k < 3600; ++k) {
-    const double a = kPi * k / 3600.0;
+    const double a = std::numbers::pi * k / 3600.0;
     EXPECT_GE(cost(Vec2(std::cos(a), std::sin(a))), best - 1e-9);
   }
 }

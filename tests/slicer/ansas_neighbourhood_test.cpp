@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "tests/support/brute_force_geometry.h"
@@ -15,7 +16,6 @@
 namespace cloudrp::ansas {
 namespace {
 
-using test::kPi;
 using test::Rng;  // splitmix64: the same numbers on every platform
 
 // Points along the polyline a -> b -> c at spacing sp with noise +-w in x and y.
@@ -85,7 +85,7 @@ TEST(AnsasNeighbourhood, SiContinuesAlongACurveAndFitsWithinEps) {
   std::vector<Vec2> ring;
   Rng rng{3};
   for (int i = 0; i < 4000; ++i) {
-    const double a = 2.0 * kPi * (i + rng.uniform()) / 4000;
+    const double a = 2.0 * std::numbers::pi * (i + rng.uniform()) / 4000;
     ring.push_back(2.0 * Vec2(std::cos(a), std::sin(a)) + Vec2(rng.sym(0.01), rng.sym(0.01)));
   }
   Fixture f(ring, eps);

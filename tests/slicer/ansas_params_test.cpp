@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <numeric>
 #include <vector>
 
@@ -17,7 +18,6 @@
 namespace cloudrp::ansas {
 namespace {
 
-using test::kPi;
 using test::Rng;  // splitmix64: the same numbers on every platform
 
 // n points stratified along a circle of radius r, uniform normal offset in [-w, w].
@@ -25,7 +25,7 @@ std::vector<Vec2> ring(double r, int n, double w, std::uint64_t seed) {
   Rng rng{seed};
   std::vector<Vec2> p;
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * kPi * (i + rng.uniform()) / n;
+    const double a = 2.0 * std::numbers::pi * (i + rng.uniform()) / n;
     p.push_back((r + rng.sym(w)) * Vec2(std::cos(a), std::sin(a)));
   }
   return p;
@@ -34,7 +34,7 @@ std::vector<Vec2> ring(double r, int n, double w, std::uint64_t seed) {
 TEST(AnsasParams, NoiseEstimateRecoversTheBandHalfWidth) {
   for (double r : {0.5, 2.0, 20.0}) {      // curvature must not count as noise
     for (double w : {0.005, 0.02, 0.04}) {
-      const int n = static_cast<int>(2.0 * kPi * r / 0.003);
+      const int n = static_cast<int>(2.0 * std::numbers::pi * r / 0.003);
       const auto p = ring(r, n, w, 7);
       EXPECT_NEAR(estimate_band_half_width(p, 0.12), w, 0.15 * w + 0.001) << r << " " << w;
     }
@@ -43,7 +43,7 @@ TEST(AnsasParams, NoiseEstimateRecoversTheBandHalfWidth) {
 
 TEST(AnsasParams, SpacingEstimateRecoversTheSampling) {
   for (double sp : {0.002, 0.01, 0.05}) {
-    const int n = static_cast<int>(2.0 * kPi * 2.0 / sp);
+    const int n = static_cast<int>(2.0 * std::numbers::pi * 2.0 / sp);
     const auto p = ring(2.0, n, 0.0, 3);
     const AnsasResolved r = resolve_ansas_params(p, 0.08, 0.0, {});
     EXPECT_NEAR(r.spacing, sp, 0.2 * sp) << sp;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -15,7 +16,6 @@
 namespace cloudrp {
 namespace {
 
-using test::kPi;
 
 using Points = std::vector<Eigen::Vector2d>;
 
@@ -43,7 +43,7 @@ std::vector<Eigen::Vector2d> rectangle(double x0, double y0, double x1, double y
 
 std::vector<Eigen::Vector2d> circle(Eigen::Vector2d c, double r, int n) {
   std::vector<Eigen::Vector2d> v;
-  for (int i = 0; i < n; ++i) v.push_back(c + r * Eigen::Vector2d(std::cos(2 * kPi * i / n), std::sin(2 * kPi * i / n)));
+  for (int i = 0; i < n; ++i) v.push_back(c + r * Eigen::Vector2d(std::cos(2 * std::numbers::pi * i / n), std::sin(2 * std::numbers::pi * i / n)));
   return v;
 }
 
@@ -70,12 +70,12 @@ TEST(BandWalls, APlateWithAHoleFromSparseNoisyWallPointsKeepsItsHoleAndItsCorner
   const auto outer = rectangle(0, 0, 40, 30);
   const auto hole = circle({20, 7.5}, 6, 720);
   Points pts = sample_polyline(outer, 40 * 140, 0.01, rng);
-  const Points hole_pts = sample_polyline(hole, static_cast<int>(40 * 2 * kPi * 6), 0.01, rng);
+  const Points hole_pts = sample_polyline(hole, static_cast<int>(40 * 2 * std::numbers::pi * 6), 0.01, rng);
   pts.insert(pts.end(), hole_pts.begin(), hole_pts.end());
   const Paths region = band_walls(pts, {kTol});
   ASSERT_EQ(region.size(), 2u);
   EXPECT_TRUE(contour_problems(region, 1).empty());
-  EXPECT_NEAR(test::signed_area_sum_mm2(region), 1200.0 - kPi * 36.0, 0.1 * 170.0);  // within 0.1 mm over the walls' length
+  EXPECT_NEAR(test::signed_area_sum_mm2(region), 1200.0 - std::numbers::pi * 36.0, 0.1 * 170.0);  // within 0.1 mm over the walls' length
   for (const Eigen::Vector2d& corner : outer) EXPECT_LT(distance_to_boundary(region, corner), 0.5 * kTol);
   for (const Eigen::Vector2d& q : hole) EXPECT_LT(distance_to_boundary(region, q), kTol);
 }
@@ -86,7 +86,7 @@ TEST(BandWalls, ARotatedSquareKeepsItsSampledCorners) {
   // corner the points leave a gap around is cut by about that gap).
   std::mt19937 rng(5);
   std::vector<Eigen::Vector2d> sq;
-  const double a = 30.0 * kPi / 180.0;
+  const double a = 30.0 * std::numbers::pi / 180.0;
   for (const Eigen::Vector2d& v : rectangle(-5, -5, 5, 5))
     sq.push_back({std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y()});
   Points pts = sample_polyline(sq, 40 * 40, 0.01, rng);
@@ -102,11 +102,11 @@ TEST(BandWalls, AThinSlabsFewPointsStillGiveThePlateAndItsHole) {
   // are cut where no point lies near them, but the plate and its hole are there.
   std::mt19937 rng(4);
   Points pts = sample_polyline(rectangle(0, 0, 40, 30), 12 * 140, 0.01, rng);
-  const Points hole_pts = sample_polyline(circle({20, 7.5}, 6, 720), static_cast<int>(12 * 2 * kPi * 6), 0.01, rng);
+  const Points hole_pts = sample_polyline(circle({20, 7.5}, 6, 720), static_cast<int>(12 * 2 * std::numbers::pi * 6), 0.01, rng);
   pts.insert(pts.end(), hole_pts.begin(), hole_pts.end());
   const Paths region = band_walls(pts, {kTol});
   ASSERT_EQ(region.size(), 2u);
-  EXPECT_NEAR(test::signed_area_sum_mm2(region), 1200.0 - kPi * 36.0, 0.1 * 170.0);
+  EXPECT_NEAR(test::signed_area_sum_mm2(region), 1200.0 - std::numbers::pi * 36.0, 0.1 * 170.0);
 }
 
 TEST(BandWalls, TwoBodiesAMillimetreApartStayTwo) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -176,13 +177,13 @@ TEST(CleanContours, ASelfCrossingStarBecomesItsSimpleOutline) {
   // twice at slightly different radii: the region is where the winding is nonzero.
   Path star;
   for (int k = 0; k < 5; ++k) {
-    const double a = 0.3 + 2 * test::kPi * (2 * k) / 5;
+    const double a = 0.3 + 2 * std::numbers::pi * (2 * k) / 5;
     star.push_back(to_point(10 * std::cos(a), 10 * std::sin(a)));
   }
   Path twice;  // two turns, at radius 8 then 8.5: the joining edges cross
   for (int turn = 0; turn < 2; ++turn)
     for (int k = 0; k < 90; ++k) {
-      const double a = 2 * test::kPi * k / 90, r = turn ? 8.5 : 8.0;
+      const double a = 2 * std::numbers::pi * k / 90, r = turn ? 8.5 : 8.0;
       twice.push_back(to_point(30 + r * std::cos(a), r * std::sin(a)));
     }
   for (const Paths& in : {Paths{star}, Paths{reversed(star)}, Paths{twice}}) {

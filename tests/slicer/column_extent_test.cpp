@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "slicer/geometry/region_index.h"
@@ -17,7 +18,6 @@
 namespace cloudrp {
 namespace {
 
-using test::kPi;
 using test::Rng;
 using test::to_cloud;
 
@@ -42,7 +42,7 @@ TEST(ColumnExtent, ABallsShadowIsItsCrossSectionWithoutPinholes) {
       EXPECT_LE(d, rho + kCell + 4 * kSigma) << "z " << z;  // a cell and the noise
       EXPECT_GE(d, rho - 0.35) << "z " << z;
     }
-    EXPECT_NEAR(test::signed_area_sum_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15) << "z " << z;
+    EXPECT_NEAR(test::signed_area_sum_mm2(shadow), std::numbers::pi * rho * rho, 2 * std::numbers::pi * rho * 0.15) << "z " << z;
   }
 }
 
@@ -52,9 +52,9 @@ TEST(ColumnExtent, ATorussShadowKeepsItsHole) {
   Rng rng(4);
   std::vector<Eigen::Vector3d> v;
   const double big = 5.0, small = 1.5;
-  const int n = static_cast<int>(2 * kPi * big * kPi * small * kDensity);  // the upper half's area
+  const int n = static_cast<int>(2 * std::numbers::pi * big * std::numbers::pi * small * kDensity);  // the upper half's area
   for (int i = 0; i < n; ++i) {
-    const double a = rng.range(0, 2 * kPi), b = rng.range(0, kPi);
+    const double a = rng.range(0, 2 * std::numbers::pi), b = rng.range(0, std::numbers::pi);
     const double rr = big + small * std::cos(b);
     if (rng.range(0, big + small) > rr) continue;  // uniform by area (the outer side is larger)
     v.emplace_back(rr * std::cos(a), rr * std::sin(a), small * std::sin(b));
@@ -82,11 +82,11 @@ TEST(ColumnExtent, AnUndersidesShadowBelowIsItsCrossSectionFilled) {
   const RegionIndex region(shadow);
   EXPECT_TRUE(region.contains({0.0, 0.0}));
   const double rho = std::sqrt(100.0 - 1.0);
-  EXPECT_NEAR(test::signed_area_sum_mm2(shadow), kPi * rho * rho, 2 * kPi * rho * 0.15);
+  EXPECT_NEAR(test::signed_area_sum_mm2(shadow), std::numbers::pi * rho * rho, 2 * std::numbers::pi * rho * 0.15);
   // Above the equator the side below z is the whole lower half: the disc of the equator.
   const Paths above_equator = clean_contours(columns.shadow(5.0, kClose, ColumnExtent::Side::below));
   ASSERT_EQ(above_equator.size(), 1u);
-  EXPECT_NEAR(test::signed_area_sum_mm2(above_equator), kPi * 100.0, 2 * kPi * 10.0 * 0.15);
+  EXPECT_NEAR(test::signed_area_sum_mm2(above_equator), std::numbers::pi * 100.0, 2 * std::numbers::pi * 10.0 * 0.15);
 }
 
 TEST(ColumnExtent, NoPointAboveGivesNoShadow) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "slicer/geometry/region_index.h"
@@ -16,23 +17,22 @@
 namespace cloudrp {
 namespace {
 
-using test::kPi;
 using test::Rng;
 using test::to_cloud;
 
 // A wall of radius r over z in [0, h], `per_mm2` random points per mm².
 void wall(std::vector<Eigen::Vector3d>& v, double r, double h, double per_mm2, Rng& rng) {
-  const int n = static_cast<int>(2 * kPi * r * h * per_mm2);
+  const int n = static_cast<int>(2 * std::numbers::pi * r * h * per_mm2);
   for (int i = 0; i < n; ++i) {
-    const double a = rng.range(0, 2 * kPi);
+    const double a = rng.range(0, 2 * std::numbers::pi);
     v.emplace_back(r * std::cos(a), r * std::sin(a), rng.range(0, h));
   }
 }
 // An annulus r_in..r_out at height z, uniform by area.
 void annulus(std::vector<Eigen::Vector3d>& v, double r_in, double r_out, double z, double per_mm2, Rng& rng) {
-  const int n = static_cast<int>(kPi * (r_out * r_out - r_in * r_in) * per_mm2);
+  const int n = static_cast<int>(std::numbers::pi * (r_out * r_out - r_in * r_in) * per_mm2);
   for (int i = 0; i < n; ++i) {
-    const double a = rng.range(0, 2 * kPi), r = std::sqrt(rng.range(r_in * r_in, r_out * r_out));
+    const double a = rng.range(0, 2 * std::numbers::pi), r = std::sqrt(rng.range(r_in * r_in, r_out * r_out));
     v.emplace_back(r * std::cos(a), r * std::sin(a), z);
   }
 }
@@ -61,7 +61,7 @@ TEST(EmptyColumns, TheBoreOfATubeIsAHole) {
   // Nothing of the tube's material is in it.
   for (const double r : {2.1, 3.0, 4.9})
     for (int k = 0; k < 16; ++k)
-      EXPECT_FALSE(h.contains({r * std::cos(k * kPi / 8), r * std::sin(k * kPi / 8)})) << r << " " << k;
+      EXPECT_FALSE(h.contains({r * std::cos(k * std::numbers::pi / 8), r * std::sin(k * std::numbers::pi / 8)})) << r << " " << k;
 }
 
 TEST(EmptyColumns, ASolidCylinderHasNone) {
@@ -81,9 +81,9 @@ TEST(EmptyColumns, ADomeOpenAtTheBottomHasNone) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Rng rng(seed);
     std::vector<Eigen::Vector3d> v;
-    const int n = static_cast<int>(2 * kPi * 25.0 * kDensity);  // a hemisphere of radius 5
+    const int n = static_cast<int>(2 * std::numbers::pi * 25.0 * kDensity);  // a hemisphere of radius 5
     for (int i = 0; i < n; ++i) {
-      const double z = rng.range(0, 5.0), a = rng.range(0, 2 * kPi), r = std::sqrt(25.0 - z * z);
+      const double z = rng.range(0, 5.0), a = rng.range(0, 2 * std::numbers::pi), r = std::sqrt(25.0 - z * z);
       v.emplace_back(r * std::cos(a), r * std::sin(a), z);
     }
     EXPECT_TRUE(empty_columns(ZSortedCloud(to_cloud(v)), kCell, kReach).empty()) << seed;

@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -45,7 +46,7 @@ Surface revolve(const std::function<double(double)>& profile,
   int row = 0;
   auto ring = [&](double z, double r, bool flat) {
     for (int j = 0; j < kAngles; ++j, ++row) {
-      const double a = 2 * test::kPi * j / kAngles;
+      const double a = 2 * std::numbers::pi * j / kAngles;
       s.pts.row(row) << r * std::cos(a), r * std::sin(a), z;
       s.flat[static_cast<std::size_t>(row)] = flat;
     }

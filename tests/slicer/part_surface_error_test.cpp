@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "slicer/error/sample_cache.h"
@@ -20,7 +21,6 @@ namespace cloudrp {
 namespace {
 
 using test::circle_path;
-using test::kPi;
 using test::reversed;
 
 constexpr double kEps = 0.1;     // ε, mm
@@ -32,17 +32,17 @@ void add(std::vector<Eigen::Vector3d>& v, double x, double y, double z) { v.empl
 // Points on the wall of radius r over [0, h], and on the discs / annuli r_in..r_out at
 // z = 0 and z = h (top only if `top`).
 void cylinder(std::vector<Eigen::Vector3d>& v, double r, double h) {
-  const int na = static_cast<int>(std::ceil(2 * kPi * r / kStep));
+  const int na = static_cast<int>(std::ceil(2 * std::numbers::pi * r / kStep));
   for (int j = 0; j <= static_cast<int>(h / kStep); ++j)
     for (int i = 0; i < na; ++i) {
-      const double a = 2 * kPi * (i + 0.5 * (j % 2)) / na;
+      const double a = 2 * std::numbers::pi * (i + 0.5 * (j % 2)) / na;
       add(v, r * std::cos(a), r * std::sin(a), j * kStep);
     }
 }
 void annulus(std::vector<Eigen::Vector3d>& v, double r_in, double r_out, double z) {
   for (double r = r_in + 0.5 * kStep; r < r_out; r += kStep) {
-    const int na = std::max(6, static_cast<int>(std::ceil(2 * kPi * r / kStep)));
-    for (int i = 0; i < na; ++i) add(v, r * std::cos(2 * kPi * i / na), r * std::sin(2 * kPi * i / na), z);
+    const int na = std::max(6, static_cast<int>(std::ceil(2 * std::numbers::pi * r / kStep)));
+    for (int i = 0; i < na; ++i) add(v, r * std::cos(2 * std::numbers::pi * i / na), r * std::sin(2 * std::numbers::pi * i / na), z);
   }
 }
 CloudPoints to_cloud(const std::vector<Eigen::Vector3d>& v) {
@@ -95,7 +95,7 @@ TEST(PartSurfaceError, TheTruePartHoldsBothWays) {
   EXPECT_LE(e.total.worst, kStep);
   EXPECT_EQ(e.total.area_over, 0.0);
   // Walls 2π·5·4, platform and top π·25 each: all of it sampled.
-  EXPECT_NEAR(e.total.area, 2 * kPi * kR * kH + 2 * kPi * kR * kR, 2.0);
+  EXPECT_NEAR(e.total.area, 2 * std::numbers::pi * kR * kH + 2 * std::numbers::pi * kR * kR, 2.0);
   EXPECT_EQ(measure_shape_error(s, pts, kEps).over_tol, 0u);
 }
 
@@ -129,7 +129,7 @@ TEST(PartSurfaceError, HalfACrossSectionMissingFails) {
   const ScanSurface scan(pts);
   Path half;
   for (int i = 0; i <= 256; ++i) {
-    const double a = -kPi / 2 + kPi * i / 256;
+    const double a = -std::numbers::pi / 2 + std::numbers::pi * i / 256;
     half.push_back(to_point(kR * std::cos(a), kR * std::sin(a)));
   }
   const LayerStack s = stack_of({layer(1.95, {disc(kR)}), layer(2.05, {half}), layer(kH, {disc(kR)})});
@@ -148,7 +148,7 @@ TEST(PartSurfaceError, AStepDeeperThanEpsFails) {
   EXPECT_EQ(measure_shape_error(s, pts, kEps).over_tol, 0u);
   const PartSurfaceError e = measure_part_surface_error(s, scan, params());
   EXPECT_NEAR(e.layers[1].walls.worst, 0.3, 0.02);
-  EXPECT_NEAR(e.layers[1].walls.area_over, 2 * kPi * (kR + 0.3) * 0.1, 0.3);  // all of the rim
+  EXPECT_NEAR(e.layers[1].walls.area_over, 2 * std::numbers::pi * (kR + 0.3) * 0.1, 0.3);  // all of the rim
   EXPECT_GT(e.layers[1].bottom_cap.worst, kEps);  // the flange's underside, 0.3 wide
   EXPECT_EQ(e.layers[0].walls.area_over, 0.0);
   EXPECT_EQ(e.layers[2].walls.area_over, 0.0);
@@ -222,8 +222,8 @@ TEST(PartSurfaceError, ASlopingWallIsMeasuredAtItsRim) {
   std::vector<Eigen::Vector3d> v;
   for (double z = 0; z <= 2.0 + 1e-9; z += 0.04) {
     const double r = 5.0 - z;
-    const int na = static_cast<int>(std::ceil(2 * kPi * r / 0.04));
-    for (int i = 0; i < na; ++i) add(v, r * std::cos(2 * kPi * i / na), r * std::sin(2 * kPi * i / na), z);
+    const int na = static_cast<int>(std::ceil(2 * std::numbers::pi * r / 0.04));
+    for (int i = 0; i < na; ++i) add(v, r * std::cos(2 * std::numbers::pi * i / na), r * std::sin(2 * std::numbers::pi * i / na), z);
   }
   const ScanSurface scan(to_cloud(v));
   const double rw = 3.8 + 0.115 * std::sqrt(2.0);
@@ -249,11 +249,11 @@ TEST(PartSurfaceError, OpeningsOfTheScanAreCountedApart) {
   const ScanSurface scan(pts);
   const LayerStack s = stack_of({layer(12.0, {disc(kR)})});
   const PartSurfaceError e = measure_part_surface_error(s, scan, params());
-  EXPECT_GT(e.layers[0].top_cap.area_unscanned, 0.8 * kPi * kR * kR);
+  EXPECT_GT(e.layers[0].top_cap.area_unscanned, 0.8 * std::numbers::pi * kR * kR);
   // A band along the open rim, within the rim points' neighbourhood, is measured against
   // the wall's plane (locally a sample there cannot be told from a wall standing off
   // the surface): at most a neighbourhood's width, and no error elsewhere.
-  EXPECT_LT(e.total.area_over, 2 * kPi * kR * 0.3);
+  EXPECT_LT(e.total.area_over, 2 * std::numbers::pi * kR * 0.3);
   EXPECT_LT(e.total.worst, 0.3);
   EXPECT_EQ(e.layers[0].walls.area_over, 0.0);
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,7 @@ TEST(RasterRegion, ADiskIsOneLoopHoldingItsPoints) {
   ASSERT_EQ(r.size(), 1u);
   EXPECT_FALSE(is_hole(r[0]));
   // Within about a cell of the disk's area.
-  EXPECT_NEAR(signed_area_mm2(r[0]), test::kPi * 25, 2 * test::kPi * 5 * 0.25);
+  EXPECT_NEAR(signed_area_mm2(r[0]), std::numbers::pi * 25, 2 * std::numbers::pi * 5 * 0.25);
 }
 
 TEST(RasterRegion, AnAnnulusHasOneHole) {
@@ -70,7 +71,7 @@ TEST(RasterRegion, AnAnnulusHasOneHole) {
   const Paths r = check(pts, 0.2, 1, "annulus");
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(holes(r), 1u);
-  EXPECT_NEAR(test::signed_area_sum_mm2(r), test::kPi * (36 - 9), 2 * test::kPi * 9 * 0.2);
+  EXPECT_NEAR(test::signed_area_sum_mm2(r), std::numbers::pi * (36 - 9), 2 * std::numbers::pi * 9 * 0.2);
 }
 
 TEST(RasterRegion, ClosingJoinsRowsOfPointsTwoCellsApartAlongTheAxes) {
@@ -88,7 +89,7 @@ TEST(RasterRegion, ClosingJoinsRowsOfPointsTwoCellsApartAlongTheAxes) {
   for (int trial = 0; trial < 20; ++trial) {
     std::vector<V2> pts{V2(rng.sym(3), rng.sym(3))};
     for (int k = 0; k < 40; ++k) {
-      const double ang = rng.range(0, 2 * test::kPi);
+      const double ang = rng.range(0, 2 * std::numbers::pi);
       pts.push_back(pts.back() + 0.95 * cell * V2(std::cos(ang), std::sin(ang)));
     }
     EXPECT_EQ(check(pts, cell, 1, "walk").size(), 1u) << "trial " << trial;
@@ -116,7 +117,7 @@ TEST(RasterRegion, ClosingJoinsPointsCloserThanTwoCellsInAnyDirection) {
   // Rows at a slant, 1.9 cells apart.
   Rng rng{7};
   for (int trial = 0; trial < 20; ++trial) {
-    const double ang = rng.range(0, test::kPi);
+    const double ang = rng.range(0, std::numbers::pi);
     std::vector<V2> row;
     for (int k = 0; k < 30; ++k) row.push_back(V2(0.37, 0.21) + 0.19 * k * V2(std::cos(ang), std::sin(ang)));
     EXPECT_EQ(check(row, 0.1, 1, "slanted row").size(), 1u) << "angle " << ang;

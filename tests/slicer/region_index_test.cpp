@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -63,7 +64,7 @@ std::vector<Point2> queries(const Paths& loops, Rng& rng, int n_uniform, double 
     }
   for (double far : {1e3, 5e4})
     for (int k = 0; k < 4; ++k) {
-      const double ang = 2 * test::kPi * k / 4 + 0.1;
+      const double ang = 2 * std::numbers::pi * k / 4 + 0.1;
       q.push_back({(lox + hix) / 2 + to_coord(far * std::cos(ang)),
                    (loy + hiy) / 2 + to_coord(far * std::sin(ang))});
     }

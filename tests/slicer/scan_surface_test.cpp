@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "slicer/cloud/cloud_kdtree.h"
@@ -16,7 +17,6 @@
 namespace cloudrp {
 namespace {
 
-using test::kPi;
 using test::Rng;
 
 CloudPoints grid_plane(double half, double step, double noise, Rng& rng) {
@@ -45,7 +45,7 @@ TEST(ScanSurface, SphereDistanceIsRadial) {
   const double R = 2.0;
   for (int i = 0; i < 120; ++i)
     for (int j = 0; j < 240; ++j) {
-      const double b = -kPi / 2 + kPi * (i + 0.5) / 120, a = 2 * kPi * j / 240;
+      const double b = -std::numbers::pi / 2 + std::numbers::pi * (i + 0.5) / 120, a = 2 * std::numbers::pi * j / 240;
       v.emplace_back(R * std::cos(b) * std::cos(a), R * std::cos(b) * std::sin(a), R * std::sin(b));
     }
   CloudPoints pts(static_cast<Eigen::Index>(v.size()), 3);
@@ -179,7 +179,7 @@ TEST(ScanSurface, BeyondTheBoundaryOfAnOpenPatchIsUnscanned) {
 CloudPoints random_sphere(double R, double z_cut, std::size_t n, Rng& rng) {
   std::vector<Eigen::Vector3d> v;
   while (v.size() < n) {
-    const double z = rng.range(-1.0, 1.0), a = 2 * kPi * rng.uniform();
+    const double z = rng.range(-1.0, 1.0), a = 2 * std::numbers::pi * rng.uniform();
     const double s = std::sqrt(1 - z * z);
     if (R * z >= z_cut) v.emplace_back(R * s * std::cos(a), R * s * std::sin(a), R * z);
   }
@@ -232,7 +232,7 @@ TEST(ScanSurface, ARandomlySampledOpenRimIsFoundAndTheCapAcrossItIsUnscanned) {
   // against the rim's own plane: it is that close to the data.)
   std::size_t cap_unscanned = 0, cap_samples = 0;
   for (int i = 0; i < 200; ++i) {
-    const double r = 2.0 + 2.3 * rng.uniform(), a = 2 * kPi * rng.uniform();
+    const double r = 2.0 + 2.3 * rng.uniform(), a = 2 * std::numbers::pi * rng.uniform();
     ++cap_samples;
     const Eigen::Vector3d q(r * std::cos(a), r * std::sin(a), 0.0);
     const bool u = s.sample(q).unscanned;
@@ -341,7 +341,7 @@ TEST(ScanSurface, AFoldIsNotAnEdge) {
     if (r >= R && r <= 5.0) v.push_back(q + jitter());
   }
   for (int i = 0; i < 40 * 57; ++i) {  // the leg: 2πR × 3 (57 mm²)
-    const double a = 2 * kPi * rng.uniform(), z = -3.0 * rng.uniform();
+    const double a = 2 * std::numbers::pi * rng.uniform(), z = -3.0 * rng.uniform();
     v.push_back(Eigen::Vector3d(R * std::cos(a), R * std::sin(a), z) + jitter());
   }
   CloudPoints pts(static_cast<Eigen::Index>(v.size()), 3);
@@ -359,7 +359,7 @@ TEST(ScanSurface, AFoldIsNotAnEdge) {
   EXPECT_GE(flagged, 4u) << "the fold must trip the centroid test for this to test anything";
   EXPECT_EQ(edge, 0u) << flagged << " flagged of " << at_fold;
   for (int i = 0; i < 100; ++i) {
-    const double a = 2 * kPi * rng.uniform();
+    const double a = 2 * std::numbers::pi * rng.uniform();
     const double r = R + rng.range(0.1, 0.3), z = -rng.range(0.1, 0.3);
     EXPECT_FALSE(s.sample({r * std::cos(a), r * std::sin(a), z}).unscanned);
   }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <vector>
 
 #include "tests/support/brute_force_geometry.h"
@@ -54,7 +55,7 @@ CloudPoints cloud_around(const LayerStack& s, Rng& rng, int n) {
   const double top = s.layers.back().z_top;
   for (int i = 0; i < n; ++i) {
     const double z = i % 10 == 0 ? (i % 20 == 0 ? rng.range(-1, 0) : rng.range(top, top + 1)) : rng.range(0, top);
-    const double ang = rng.range(0, 2 * test::kPi), r = 10.0 - z + rng.sym(1.0);
+    const double ang = rng.range(0, 2 * std::numbers::pi), r = 10.0 - z + rng.sym(1.0);
     pts.row(i) << r * std::cos(ang), r * std::sin(ang), z;
   }
   // exactly on layer boundaries, the platform and the top

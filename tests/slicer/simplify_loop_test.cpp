@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 #include <vector>
 
 #include "tests/support/brute_force_geometry.h"
@@ -56,7 +57,7 @@ void check(const std::vector<V2>& in, double tol, const char* what) {
 std::vector<V2> noisy_circle(double r, int n, double noise, Rng& rng) {
   std::vector<V2> p;
   for (int k = 0; k < n; ++k) {
-    const double a = 2 * test::kPi * k / n;
+    const double a = 2 * std::numbers::pi * k / n;
     p.push_back((r + rng.sym(noise)) * V2(std::cos(a), std::sin(a)) + V2(3, -1));
   }
   return p;
@@ -80,7 +81,7 @@ TEST(SimplifyLoop, RandomStarShapedLoopsStayWithinTheTolerance) {
     std::vector<V2> p;
     const int n = 10 + static_cast<int>(rng.index(500));
     for (int k = 0; k < n; ++k) {
-      const double a = 2 * test::kPi * (k + 0.5 * rng.uniform()) / n;
+      const double a = 2 * std::numbers::pi * (k + 0.5 * rng.uniform()) / n;
       p.push_back(rng.range(1, 5) * V2(std::cos(a), std::sin(a)));
     }
     check(p, rng.range(1e-3, 2.0), "star");

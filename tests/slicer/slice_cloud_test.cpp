@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/scan_surface.h"
@@ -235,7 +236,7 @@ PointCloud random_block(std::uint64_t seed) {
   std::vector<Eigen::Vector3d> v;
   for (const Rect& r : rects) {
     const int a0 = r.axis == 0 ? 1 : 0, a1 = r.axis == 2 ? 1 : 2;
-    const double area = (r.hi0 - r.lo0) * (r.hi1 - r.lo1) - (r.hole ? test::kPi * R * R : 0.0);
+    const double area = (r.hi0 - r.lo0) * (r.hi1 - r.lo1) - (r.hole ? std::numbers::pi * R * R : 0.0);
     for (int i = 0; i < static_cast<int>(60 * area);) {
       Eigen::Vector3d q;
       q[r.axis] = r.at;
@@ -246,8 +247,8 @@ PointCloud random_block(std::uint64_t seed) {
       ++i;
     }
   }
-  for (int i = 0; i < static_cast<int>(60 * 2 * test::kPi * R * 2.4); ++i) {
-    const double t = 2 * test::kPi * rng.uniform();
+  for (int i = 0; i < static_cast<int>(60 * 2 * std::numbers::pi * R * 2.4); ++i) {
+    const double t = 2 * std::numbers::pi * rng.uniform();
     v.emplace_back(HX + R * std::cos(t), HY + R * std::sin(t), 2.4 * rng.uniform());
   }
   PointCloud c;
@@ -365,9 +366,9 @@ CloudPoints small_cow(std::size_t n, std::uint64_t seed) {
   // Areas: the body's by Thomsen's formula (within about 1 %), each leg's side and foot.
   constexpr double kP = 1.6075;
   const double body_area =
-      4 * test::kPi *
+      4 * std::numbers::pi *
       std::pow((std::pow(12 * 8, kP) + std::pow(12 * 4, kP) + std::pow(8 * 4, kP)) / 3.0, 1.0 / kP);
-  const double side = 2 * test::kPi * rl * leg_top, foot = test::kPi * rl * rl;
+  const double side = 2 * std::numbers::pi * rl * leg_top, foot = std::numbers::pi * rl * rl;
   std::vector<Eigen::Vector3d> v;
   while (v.size() < n) {
     Eigen::Vector3d q;
@@ -381,7 +382,7 @@ CloudPoints small_cow(std::size_t n, std::uint64_t seed) {
       if (in_leg(q)) continue;
     } else {
       const auto& l = legs[rng.index(4)];
-      const double a = 2 * test::kPi * rng.uniform();
+      const double a = 2 * std::numbers::pi * rng.uniform();
       if (rng.uniform() * (side + foot) < side) {
         q = Eigen::Vector3d(l[0] + rl * std::cos(a), l[1] + rl * std::sin(a), leg_top * rng.uniform());
         if (in_body(q)) continue;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <vector>
 
 #include "tests/support/brute_force_geometry.h"
@@ -17,7 +18,7 @@ using test::Rng;
 using V2 = Eigen::Vector2d;
 
 std::vector<V2> noisy_ring(const V2& c, double r, int n, double noise, Rng& rng, double from = 0,
-                           double to = 2 * test::kPi) {
+                           double to = 2 * std::numbers::pi) {
   std::vector<V2> p;
   for (int i = 0; i < n; ++i) {
     const double a = rng.range(from, to);
@@ -135,7 +136,7 @@ TEST(SortLoops, ASquareBandIsOneClosedLoop) {
 
 TEST(SortLoops, AnOpenArcIsOneOpenLoop) {
   Rng rng{5};
-  const std::vector<V2> pts = noisy_ring({0, 0}, 5, 1500, 0.02, rng, 0.0, test::kPi);
+  const std::vector<V2> pts = noisy_ring({0, 0}, 5, 1500, 0.02, rng, 0.0, std::numbers::pi);
   SortLoopsParams prm;
   const std::vector<SortedLoop> loops = sort_loops(pts, prm);
   ASSERT_EQ(loops.size(), 1u);
@@ -158,7 +159,7 @@ TEST(SortLoops, ASparseNoisyRingIsOneLoop) {
   Rng rng{33};
   std::vector<V2> pts;
   for (int i = 0; i < 400; ++i) {
-    const double a = rng.range(0, 2 * test::kPi);
+    const double a = rng.range(0, 2 * std::numbers::pi);
     pts.push_back((5 + rng.sym(0.01)) * V2(std::cos(a), std::sin(a)));
   }
   SortLoopsParams prm;
@@ -172,7 +173,7 @@ TEST(SortLoops, AnOpenArcWithoutWideGapsIsOneLoop) {
   GTEST_SKIP() << "bug: as above: a 600-point half circle whose widest data gap is 0.21 mm "
                   "(gap_factor·r = 0.4 mm) splits into two open pieces 0.43 mm apart";
   Rng rng{5};
-  const std::vector<V2> pts = noisy_ring({0, 0}, 5, 600, 0.02, rng, 0.0, test::kPi);
+  const std::vector<V2> pts = noisy_ring({0, 0}, 5, 600, 0.02, rng, 0.0, std::numbers::pi);
   SortLoopsParams prm;
   const std::vector<SortedLoop> loops = sort_loops(pts, prm);
   ASSERT_EQ(loops.size(), 1u);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <numbers>
 #include <vector>
 
 #include "tests/support/brute_force_geometry.h"
@@ -35,7 +36,7 @@ TEST(SurfaceSlope, PlanesAtKnownTiltsGiveCosTilt) {
   const double h = 0.5;
   for (double deg : {0.0, 30.0, 60.0, 90.0}) {
     for (double yaw : {0.0, 0.7}) {
-      const double tilt = deg * test::kPi / 180;
+      const double tilt = deg * std::numbers::pi / 180;
       const CloudPoints p = tilted_plane(tilt, yaw, 20000, 0.01, rng);
       const std::vector<float> nz = surface_slope(p, h);
       ASSERT_EQ(nz.size(), static_cast<std::size_t>(p.rows()));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace cloudrp {
 namespace {
@@ -39,8 +40,8 @@ TEST(SynthBlock, EveryExactSampleIsOnAVisibleFaceInProportionToItsArea) {
     ASSERT_GE(f, 0) << "sample " << k << " (" << p.row(k) << ") is on no visible face";
     ++count[static_cast<std::size_t>(f)];
   }
-  const double r2 = M_PI * kBlockHoleRadius * kBlockHoleRadius;
-  const double areas[8] = {12 - r2, 6 - r2, 6, 4, 8, 4, 9, 2 * M_PI * kBlockHoleRadius};
+  const double r2 = std::numbers::pi * kBlockHoleRadius * kBlockHoleRadius;
+  const double areas[8] = {12 - r2, 6 - r2, 6, 4, 8, 4, 9, 2 * std::numbers::pi * kBlockHoleRadius};
   double total = 0;
   for (double a : areas) total += a;
   for (int f = 0; f < 8; ++f)

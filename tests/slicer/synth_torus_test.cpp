@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace cloudrp {
 namespace {
@@ -26,7 +27,7 @@ TEST(SynthTorus, UniformByAreaTheOuterHalfHoldsMorePoints) {
   // Outer half (cos v > 0) has area (πR + 2r) / (2πR) of the total.
   int outer = 0;
   for (Eigen::Index k = 0; k < p.rows(); ++k) outer += std::hypot(p(k, 0), p(k, 1)) > 2.0;
-  const double expected = 0.5 + 0.6 / (M_PI * 2.0);
+  const double expected = 0.5 + 0.6 / (std::numbers::pi * 2.0);
   EXPECT_NEAR(outer / 40000.0, expected, 0.01);
   // And the middle layer has a hole: nothing within 1.4 mm of the axis.
   for (Eigen::Index k = 0; k < p.rows(); ++k) ASSERT_GE(std::hypot(p(k, 0), p(k, 1)), 1.4 - 1e-9);

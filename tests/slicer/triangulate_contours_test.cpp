@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 
 namespace cloudrp {
@@ -24,7 +25,7 @@ Path ring_mm(std::initializer_list<std::pair<double, double>> pts) {
 Path circle(double cx, double cy, double r, int n, bool ccw) {
   Path p;
   for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n * (ccw ? 1 : -1);
+    const double a = 2 * std::numbers::pi * i / n * (ccw ? 1 : -1);
     p.push_back(to_point(cx + r * std::cos(a), cy + r * std::sin(a)));
   }
   return p;
@@ -119,14 +120,14 @@ TEST(Triangulate, RandomStarsWithHoles) {
     const int n = 5 + static_cast<int>(r01(rng) * 200);
     Path outer;
     for (int i = 0; i < n; ++i) {
-      const double a = 2 * M_PI * i / n;
+      const double a = 2 * std::numbers::pi * i / n;
       const double r = 20 + 30 * r01(rng);  // star-shaped around 0: simple
       outer.push_back(to_point(r * std::cos(a), r * std::sin(a)));
     }
     Paths holes;
     const int nh = trial % 4;
     for (int k = 0; k < nh; ++k) {
-      const double a = 2 * M_PI * k / std::max(nh, 1);
+      const double a = 2 * std::numbers::pi * k / std::max(nh, 1);
       holes.push_back(circle(10 * std::cos(a), 10 * std::sin(a), 3 + 2 * r01(rng),
                              3 + static_cast<int>(r01(rng) * 30), false));
     }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "tests/support/brute_force_geometry.h"
@@ -13,7 +14,6 @@
 namespace cloudrp {
 namespace {
 
-using test::kPi;
 
 CloudPoints to_cloud(const std::vector<Eigen::Vector3d>& v) {
   CloudPoints c(static_cast<Eigen::Index>(v.size()), 3);
@@ -25,7 +25,7 @@ CloudPoints sphere_cloud(double R, int rings, int per_ring) {
   std::vector<Eigen::Vector3d> v;
   for (int i = 0; i < rings; ++i)
     for (int j = 0; j < per_ring; ++j) {
-      const double b = -kPi / 2 + kPi * (i + 0.5) / rings, a = 2 * kPi * (j + 0.5 * (i % 2)) / per_ring;
+      const double b = -std::numbers::pi / 2 + std::numbers::pi * (i + 0.5) / rings, a = 2 * std::numbers::pi * (j + 0.5 * (i % 2)) / per_ring;
       v.emplace_back(R * std::cos(b) * std::cos(a), R * std::cos(b) * std::sin(a), R * std::sin(b));
     }
   return to_cloud(v);
@@ -33,7 +33,7 @@ CloudPoints sphere_cloud(double R, int rings, int per_ring) {
 
 Paths circle(double r, int n) {
   Path p;
-  for (int i = 0; i < n; ++i) p.push_back(to_point(r * std::cos(2 * kPi * i / n), r * std::sin(2 * kPi * i / n)));
+  for (int i = 0; i < n; ++i) p.push_back(to_point(r * std::cos(2 * std::numbers::pi * i / n), r * std::sin(2 * std::numbers::pi * i / n)));
   return {p};
 }
 
@@ -93,7 +93,7 @@ TEST(CentreWalls, AWallOnAVerticalCylinderStaysWhereItIs) {
   const double r = 1.5;
   for (int i = 0; i < 60; ++i)
     for (int j = 0; j < 300; ++j)
-      v.emplace_back(r * std::cos(2 * kPi * j / 300), r * std::sin(2 * kPi * j / 300), 0.02 * i);
+      v.emplace_back(r * std::cos(2 * std::numbers::pi * j / 300), r * std::sin(2 * std::numbers::pi * j / 300), 0.02 * i);
   const CloudPoints pts = to_cloud(v);
   const ScanSurface scan(pts);
   const Paths start = circle(r, 200);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "slicer/geometry/clean_contours.h"
@@ -13,12 +14,11 @@
 namespace cloudrp {
 namespace {
 
-using test::kPi;
 using test::Rng;
 
 Loop2d circle(Eigen::Vector2d c, double r, int n) {
   Loop2d l;
-  for (int i = 0; i < n; ++i) l.push_back(c + r * Eigen::Vector2d(std::cos(2 * kPi * i / n), std::sin(2 * kPi * i / n)));
+  for (int i = 0; i < n; ++i) l.push_back(c + r * Eigen::Vector2d(std::cos(2 * std::numbers::pi * i / n), std::sin(2 * std::numbers::pi * i / n)));
   return l;
 }
 
@@ -26,7 +26,7 @@ Loop2d circle(Eigen::Vector2d c, double r, int n) {
 std::vector<Eigen::Vector2d> ring_points(Rng& rng) {
   std::vector<Eigen::Vector2d> v;
   for (int i = 0; i < 2000; ++i) {
-    const double a = 2 * kPi * rng.uniform(), r = 10.0 + rng.sym(0.05);
+    const double a = 2 * std::numbers::pi * rng.uniform(), r = 10.0 + rng.sym(0.05);
     v.emplace_back(r * std::cos(a), r * std::sin(a));
   }
   return v;

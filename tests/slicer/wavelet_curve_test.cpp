@@ -17,7 +17,6 @@ namespace cloudrp {
 namespace {
 
 using Index = Eigen::Index;
-constexpr double kPi = std::numbers::pi;
 
 // ---- independent measures (brute force) -------------------------------------------------
 double brute_distance(const Eigen::Vector2d& p, const Eigen::MatrixX2d& poly) {
@@ -117,12 +116,12 @@ Loop circle_loop(double radius, Index ns, Index nd, double noise, unsigned seed)
   Loop loop;
   loop.sorted.resize(ns, 2);
   for (Index i = 0; i < ns; ++i) {
-    const double t = 2 * kPi * static_cast<double>(i) / static_cast<double>(ns), r = radius + noise * u(rng);
+    const double t = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(ns), r = radius + noise * u(rng);
     loop.sorted.row(i) << r * std::cos(t), r * std::sin(t);
   }
   loop.data.resize(nd, 2);
   for (Index i = 0; i < nd; ++i) {
-    const double t = 2 * kPi * s01(rng), r = radius + noise * u(rng);
+    const double t = 2 * std::numbers::pi * s01(rng), r = radius + noise * u(rng);
     loop.data.row(i) << r * std::cos(t), r * std::sin(t);
   }
   return loop;
@@ -131,7 +130,7 @@ Loop circle_loop(double radius, Index ns, Index nd, double noise, unsigned seed)
 Polyline star(int tips, double outer, double inner) {
   Polyline p;
   for (int k = 0; k < 2 * tips; ++k) {
-    const double a = kPi / 2 + kPi * k / tips, r = k % 2 ? inner : outer;
+    const double a = std::numbers::pi / 2 + std::numbers::pi * k / tips, r = k % 2 ? inner : outer;
     p.v.emplace_back(r * std::cos(a), r * std::sin(a));
   }
   return p;
@@ -176,7 +175,7 @@ TEST(SegmentGrid, NearestAndWithinMatchBruteForce) {
   for (const Index n : {1, 2, 3, 17, 300}) {
     Eigen::MatrixX2d poly(n, 2);
     for (Index i = 0; i < n; ++i) {
-      const double t = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+      const double t = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
       poly.row(i) << (2 + 0.5 * std::sin(7 * t)) * std::cos(t), (2 + 0.5 * std::sin(7 * t)) * std::sin(t);
     }
     const SegmentGrid grid(poly, true);
@@ -304,7 +303,7 @@ TEST(WaveletCurve, BandOfWidthPoint8EpsilonAroundAFlower) {
   const double tol = 0.05;
   Polyline flower;
   for (int k = 0; k < 2000; ++k) {
-    const double t = 2 * kPi * k / 2000, r = 2.0 + 0.4 * std::cos(5 * t);
+    const double t = 2 * std::numbers::pi * k / 2000, r = 2.0 + 0.4 * std::cos(5 * t);
     flower.v.emplace_back(r * std::cos(t), r * std::sin(t));
   }
   // Medial points in the middle of the band (no noise), data spread over ±0.4 ε.

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "slicer/io/format_error.h"
@@ -67,7 +68,7 @@ LayerStack plate_with_holes() {
   l.contours.push_back({{to_point(5, 5), to_point(5, 15), to_point(15, 15), to_point(15, 5)}, 1});
   Path circle;
   for (int k = 0; k < 64; ++k)
-    circle.push_back(to_point(30 + 4 * std::cos(-2 * M_PI * k / 64), 10 + 4 * std::sin(-2 * M_PI * k / 64)));
+    circle.push_back(to_point(30 + 4 * std::cos(-2 * std::numbers::pi * k / 64), 10 + 4 * std::sin(-2 * std::numbers::pi * k / 64)));
   l.contours.push_back({circle, 1});
   // collinear and duplicate vertices on a second island
   l.contours.push_back({{to_point(50, 0), to_point(52, 0), to_point(52, 0), to_point(54, 0),
@@ -100,7 +101,7 @@ TEST(ExtrudeLayers, WallsFaceAwayFromTheSolid) {
     const Eigen::Vector3d out = c + 1e-3 * n;
     const bool in_plate = out.x() > 0 && out.x() < 40 && out.y() > 0 && out.y() < 20;
     const bool in_square_hole = out.x() > 5 && out.x() < 15 && out.y() > 5 && out.y() < 15;
-    const bool in_circle = std::hypot(out.x() - 30, out.y() - 10) < 4 * std::cos(M_PI / 64);
+    const bool in_circle = std::hypot(out.x() - 30, out.y() - 10) < 4 * std::cos(std::numbers::pi / 64);
     const bool in_island = out.x() > 50 && out.x() < 54 && out.y() > 0 && out.y() < 4;
     EXPECT_FALSE((in_plate && !in_square_hole && !in_circle) || in_island)
         << "wall normal points into the solid at " << c.transpose();

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "slicer/geometry/coord.h"
@@ -20,7 +21,6 @@
 
 namespace cloudrp::test {
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // splitmix64: deterministic across platforms and standard libraries.
@@ -41,7 +41,7 @@ struct Rng {
   std::size_t index(std::size_t n) { return static_cast<std::size_t>(next() % n); }
   double normal() {  // Box–Muller
     const double u = 1.0 - uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * v);
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
   }
 };
 
@@ -62,7 +62,7 @@ inline Path rect_path(double x0, double y0, double x1, double y1, bool ccw = tru
 inline Path square_path(double cx, double cy, double half, double angle = 0.0, bool ccw = true) {
   Path p;
   for (int k = 0; k < 4; ++k) {
-    const double a = angle + kPi / 4 + k * kPi / 2;
+    const double a = angle + std::numbers::pi / 4 + k * std::numbers::pi / 2;
     p.push_back(to_point(cx + half * std::sqrt(2.0) * std::cos(a), cy + half * std::sqrt(2.0) * std::sin(a)));
   }
   return ccw ? p : reversed(p);
@@ -72,7 +72,7 @@ inline Path square_path(double cx, double cy, double half, double angle = 0.0, b
 inline Path circle_path(double cx, double cy, double r, int n, bool ccw = true, double phase = 0.0) {
   Path p;
   for (int k = 0; k < n; ++k) {
-    const double a = phase + 2.0 * kPi * k / n;
+    const double a = phase + 2.0 * std::numbers::pi * k / n;
     p.push_back(to_point(cx + r * std::cos(a), cy + r * std::sin(a)));
   }
   return ccw ? p : reversed(p);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "slicer/cloud/point_cloud.h"
@@ -25,9 +26,9 @@ inline CloudPoints to_cloud(const std::vector<Eigen::Vector3d>& v) {
 // standard deviation sigma on each coordinate.
 inline std::vector<Eigen::Vector3d> random_ball(double r, double z_cut, double per_mm2, double sigma, Rng& rng) {
   std::vector<Eigen::Vector3d> v;
-  const int n = static_cast<int>(2 * kPi * r * (r - z_cut) * per_mm2);
+  const int n = static_cast<int>(2 * std::numbers::pi * r * (r - z_cut) * per_mm2);
   for (int i = 0; i < n; ++i) {
-    const double z = rng.range(z_cut, r), a = rng.range(0, 2 * kPi), rho = std::sqrt(r * r - z * z);
+    const double z = rng.range(z_cut, r), a = rng.range(0, 2 * std::numbers::pi), rho = std::sqrt(r * r - z * z);
     v.emplace_back(rho * std::cos(a) + sigma * rng.normal(), rho * std::sin(a) + sigma * rng.normal(),
                    z + sigma * rng.normal());
   }

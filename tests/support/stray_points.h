@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 
 #include "slicer/cloud/point_cloud.h"
 
@@ -70,7 +71,7 @@ inline CloudPoints add_spike(const CloudPoints& clean, const Eigen::Vector3d& fo
     Eigen::Vector3d p;
     if (ring > 0) {
       const int level = i / 8, k = i % 8;
-      const double a = 2.0 * 3.14159265358979323846 * (k + 0.5 * (level % 2)) / 8.0;
+      const double a = 2.0 * std::numbers::pi * (k + 0.5 * (level % 2)) / 8.0;
       p = foot + step * (level + 1) * dir + ring * (std::cos(a) * u + std::sin(a) * v);
     } else {
       p = foot + step * (i + 1) * dir;
