@@ -43,7 +43,8 @@ if(CLOUDRP_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# One library per room; dependencies run one way:
+# One library per room; dependencies run one way (docs/conventions.md; the test suite's
+# `layering` check, scripts/check_layering.py, fails on an include that breaks them):
 #   cloudrp (app) -> console -> machine -> drivers, config, slicer(layer stack, scan vectors)
 #   console -> sim (the embedded machine)
 #   sim -> drivers/protocol, drivers/serial_port.h, config, slicer(planar geometry)

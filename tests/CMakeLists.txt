@@ -58,3 +58,9 @@ add_test(NAME console_browser
   COMMAND ${CLOUDRP_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/console/browser_test.py
           ${PROJECT_BINARY_DIR}/cloudrp ${PROJECT_SOURCE_DIR})
 set_tests_properties(console_browser PROPERTIES LABELS "browser;console" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The rooms' layering (docs/conventions.md), read from their #include lines: fails naming
+# the file, line and include that breaks it.
+add_test(NAME layering
+  COMMAND ${CLOUDRP_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_layering.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS "layering" TIMEOUT 60)
