@@ -18,7 +18,8 @@
 
 namespace cloudrp::ansas {
 
-// The walk's distances from a point to an edge, mm (slicer/geometry/segment.h).
+// Distance from q to the segment [a, b] (a point if a == b), mm, as the walk has always
+// measured it: segment.h with via_closest rounding, which its contours were fixed with.
 inline double segment_distance(const Vec2& q, const Vec2& a, const Vec2& b) {
   return point_segment_distance(q, a, b, DistanceRounding::via_closest);
 }
