@@ -27,12 +27,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "config/machine_profile.h"
-#include "drivers/layer_payload.h"
 #include "drivers/link.h"
 #include "drivers/machine_client.h"
 #include "drivers/protocol/register_map.h"
@@ -40,6 +40,7 @@
 #include "machine/job_id.h"
 #include "machine/job_runner.h"
 #include "machine/journal.h"
+#include "machine/make_payload.h"
 #include "machine/spec_from_profile.h"
 
 namespace {
@@ -86,7 +87,7 @@ LayerStack job_of(std::size_t layers, std::size_t vertices) {
     Path p;
     const double r = 20.0 + static_cast<double>(i % 7);
     for (std::size_t k = 0; k < vertices; ++k) {
-      const double t = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(vertices);
+      const double t = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(vertices);
       p.push_back(to_point(100.0 + r * std::cos(t), 100.0 + r * std::sin(t)));
     }
     l.contours.push_back({std::move(p), 1});
@@ -102,8 +103,8 @@ std::uint64_t token() {
 
 // W raw writes of a full chunk to an open job; returns writes per second.
 double raw_rate(const config::MachineProfile& profile, const std::string& uri_text, std::size_t writes) {
-  const auto uri = config::parse_machine_uri(uri_text);
-  if (!uri || uri->scheme != config::UriScheme::tcp) usage("the raw baseline needs a tcp:// URI");
+  const auto uri = protocol::parse_machine_uri(uri_text);
+  if (!uri || uri->scheme != protocol::UriScheme::tcp) usage("the raw baseline needs a tcp:// URI");
   // Open a job for the chunks to belong to (so every write is one the machine accepts).
   auto link = drivers::open_link(uri_text, {profile.timeouts.response_ms, profile.timeouts.retries});
   drivers::MachineClient client(*link);
@@ -167,7 +168,7 @@ int main(int argc, char** argv) {
     const machine::BuildPlan plan = machine::build_plan(job, spec);
     std::size_t payload_bytes = 0;
     for (std::size_t i = 0; i < plan.layers.size(); ++i)
-      payload_bytes += 2 * protocol::encoded_words(drivers::make_payload(plan.layers.layers[i], plan.layers.z_bottom(i)));
+      payload_bytes += 2 * protocol::encoded_words(machine::make_payload(plan.layers.layers[i], plan.layers.z_bottom(i)));
 
     // Alternate raw and send rounds so both see the same load; keep the best of each
     // (the least disturbed by whatever else runs on the machine).

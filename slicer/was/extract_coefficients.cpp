@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "slicer/was/segment_grid.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp {
 
@@ -49,7 +49,7 @@ class Polygon {
   }
   bool final_edge(Index a, Index b) const { return b == next(a) && at(a).linked_next; }
   bool near_edge(const Eigen::Vector2d& q, Index a, Index b) const {
-    return point_segment_distance(q, at(a).p, at(b).p) <= tol_;
+    return point_segment_distance(q, at(a).p, at(b).p, DistanceRounding::from_start) <= tol_;
   }
   bool near_polyline(const Eigen::Vector2d& q, Index a) const {
     return near_edge(q, prev(a), a) || near_edge(q, a, next(a));

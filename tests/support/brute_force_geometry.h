@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "slicer/geometry/coord.h"
@@ -20,7 +21,6 @@
 
 namespace cloudrp::test {
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // splitmix64: deterministic across platforms and standard libraries.
@@ -41,7 +41,7 @@ struct Rng {
   std::size_t index(std::size_t n) { return static_cast<std::size_t>(next() % n); }
   double normal() {  // Box–Muller
     const double u = 1.0 - uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * v);
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
   }
 };
 
@@ -62,7 +62,7 @@ inline Path rect_path(double x0, double y0, double x1, double y1, bool ccw = tru
 inline Path square_path(double cx, double cy, double half, double angle = 0.0, bool ccw = true) {
   Path p;
   for (int k = 0; k < 4; ++k) {
-    const double a = angle + kPi / 4 + k * kPi / 2;
+    const double a = angle + std::numbers::pi / 4 + k * std::numbers::pi / 2;
     p.push_back(to_point(cx + half * std::sqrt(2.0) * std::cos(a), cy + half * std::sqrt(2.0) * std::sin(a)));
   }
   return ccw ? p : reversed(p);
@@ -72,7 +72,7 @@ inline Path square_path(double cx, double cy, double half, double angle = 0.0, b
 inline Path circle_path(double cx, double cy, double r, int n, bool ccw = true, double phase = 0.0) {
   Path p;
   for (int k = 0; k < n; ++k) {
-    const double a = phase + 2.0 * kPi * k / n;
+    const double a = phase + 2.0 * std::numbers::pi * k / n;
     p.push_back(to_point(cx + r * std::cos(a), cy + r * std::sin(a)));
   }
   return ccw ? p : reversed(p);
@@ -85,6 +85,42 @@ inline std::vector<Eigen::Vector2d> loop_mm(const Path& p) {
   l.reserve(p.size());
   for (const Point2& v : p) l.push_back(mm_of(v));
   return l;
+}
+
+// ---- exact segment predicates, from the definition --------------------------------------
+
+// Is p on the closed segment cd? (p = c + t (d - c), t in [0, 1], exactly, 128-bit)
+inline bool bf_point_on_segment(const Point2& p, const Point2& c, const Point2& d) {
+  const auto cross = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vy - uy * vx; };
+  const auto dot = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vx + uy * vy; };
+  const coord_t sx = d.x - c.x, sy = d.y - c.y, wx = p.x - c.x, wy = p.y - c.y;
+  if (sx == 0 && sy == 0) return p == c;
+  if (cross(sx, sy, wx, wy) != 0) return false;
+  const int128_t t = dot(wx, wy, sx, sy);
+  return t >= 0 && t <= dot(sx, sy, sx, sy);
+}
+
+// The closed segments ab and cd share a point iff a + s (b - a) = c + t (d - c) for some
+// s, t in [0, 1]: solved by Cramer's rule in exact rationals (numerator / denominator,
+// 128-bit), with the parallel and degenerate cases by projection.
+inline bool bf_segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  const auto cross = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vy - uy * vx; };
+  const auto dot = [](int128_t ux, int128_t uy, int128_t vx, int128_t vy) { return ux * vx + uy * vy; };
+  const coord_t rx = b.x - a.x, ry = b.y - a.y, sx = d.x - c.x, sy = d.y - c.y;
+  const coord_t wx = c.x - a.x, wy = c.y - a.y;
+  int128_t den = cross(rx, ry, sx, sy);
+  if (den != 0) {
+    int128_t sn = cross(wx, wy, sx, sy), tn = cross(wx, wy, rx, ry);
+    if (den < 0) den = -den, sn = -sn, tn = -tn;
+    return sn >= 0 && sn <= den && tn >= 0 && tn <= den;
+  }
+  if (rx == 0 && ry == 0) return bf_point_on_segment(a, c, d);
+  if (sx == 0 && sy == 0) return bf_point_on_segment(c, a, b);
+  if (cross(rx, ry, wx, wy) != 0) return false;  // parallel, not on one line
+  // One line: project both onto ab's direction and overlap the parameter intervals.
+  const int128_t len2 = dot(rx, ry, rx, ry);
+  const int128_t t0 = dot(wx, wy, rx, ry), t1 = dot(d.x - a.x, d.y - a.y, rx, ry);
+  return std::max(t0, t1) >= 0 && std::min(t0, t1) <= len2;
 }
 
 // ---- planar brute force ----------------------------------------------------------------
