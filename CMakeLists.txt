@@ -45,12 +45,14 @@ endif()
 
 # One library per room; dependencies run one way (docs/conventions.md; the test suite's
 # `layering` check, scripts/check_layering.py, fails on an include that breaks them):
-#   cloudrp (app) -> console -> machine -> drivers, config, slicer(layer stack, scan vectors)
+#   cloudrp (app) -> console -> machine -> drivers, config, slicer(scan vectors, file formats)
 #   console -> sim (the embedded machine)
 #   sim -> drivers/protocol, drivers/serial_port.h, config, slicer(planar geometry)
 #   drivers -> drivers/protocol only
-#   config -> drivers/protocol (machine_uri.h), slicer/vectors/scan_settings.h (header only)
-#   slicer stands alone.
+#   config -> drivers/protocol (machine_uri.h)
+#   slicer stands alone, on core.
+#   core (coordinates, the layer stack, file errors, units) under every room.
+add_subdirectory(core)
 add_subdirectory(slicer)
 add_subdirectory(config)
 add_subdirectory(drivers)

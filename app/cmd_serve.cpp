@@ -29,7 +29,7 @@
 #include "app/command_registry.h"
 #include "console/console_service.h"
 #include "console/http_api.h"
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace {
 

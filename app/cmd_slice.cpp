@@ -36,7 +36,7 @@
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "slicer/layers/read_cli.h"
 #include "slicer/layers/write_cli.h"
 #include "slicer/layers/write_stl.h"

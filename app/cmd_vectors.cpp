@@ -28,7 +28,7 @@
 #include "app/command_registry.h"
 #include "config/machine_profile.h"
 #include "machine/layer_reading.h"
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "slicer/layers/read_cli.h"
 #include "slicer/layers/write_cli.h"
 #include "slicer/layers/write_svg.h"

@@ -52,7 +52,7 @@
 
 #include "config/config_error.h"
 #include "drivers/protocol/machine_uri.h"
-#include "slicer/vectors/scan_settings.h"  // plain figures, header only
+#include "core/scan_settings.h"  // plain figures, header only
 
 namespace cloudrp::config {
 

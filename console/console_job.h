@@ -25,7 +25,7 @@
 #include "console/job_record.h"
 #include "drivers/link.h"
 #include "machine/build_plan.h"
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace cloudrp::console {
 
@@ -74,7 +74,7 @@ inline std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
-// Written atomically (slicer/io/atomic_file.h), its directory made first.
+// Written atomically (core/atomic_file.h), its directory made first.
 inline void write_file(const std::filesystem::path& p, const std::string& text) {
   std::filesystem::create_directories(p.parent_path());
   AtomicFile f(p, true);

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace cloudrp::console {
 namespace fs = std::filesystem;

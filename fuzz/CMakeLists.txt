@@ -16,7 +16,7 @@ set(CLOUDRP_FUZZ_LIBS_fuzz_sim_journal ${CLOUDRP_FUZZ_SIM_LIBS})
 # The send journal alone (not the whole machine room, which needs the whole slicer).
 set(CLOUDRP_FUZZ_LIBS_fuzz_send_journal cloudrp_protocol cloudrp_config nlohmann_json::nlohmann_json)
 set(CLOUDRP_FUZZ_SOURCES_fuzz_send_journal ${PROJECT_SOURCE_DIR}/machine/journal.cpp
-    ${PROJECT_SOURCE_DIR}/machine/job_id.cpp ${PROJECT_SOURCE_DIR}/slicer/io/format_error.cpp)
+    ${PROJECT_SOURCE_DIR}/machine/job_id.cpp ${PROJECT_SOURCE_DIR}/core/format_error.cpp)
 file(GLOB CLOUDRP_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${CLOUDRP_FUZZ_SOURCES})
   get_filename_component(name ${src} NAME_WE)

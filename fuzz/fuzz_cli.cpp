@@ -13,7 +13,7 @@
 #include <span>
 #include <string>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 #include "slicer/layers/read_cli.h"
 #include "slicer/layers/write_cli.h"
 #include "slicer/layers/write_slc.h"

@@ -7,7 +7,7 @@
 
 #include "slicer/cloud/cloud_format.h"
 #include "slicer/cloud/read_cloud.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "slicer/cloud/read_cloud.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

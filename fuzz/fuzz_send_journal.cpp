@@ -12,7 +12,7 @@
 
 #include "fuzz/fuzz_rig.h"
 #include "machine/journal.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace {
 

@@ -39,7 +39,7 @@
 
 #include "machine/machine_spec.h"
 #include "machine/make_payload.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

@@ -8,7 +8,7 @@
 // to refuse. Returns true if a layer was removed. O(layers).
 #pragma once
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

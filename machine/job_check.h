@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "machine/machine_spec.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

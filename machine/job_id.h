@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

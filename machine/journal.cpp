@@ -17,7 +17,7 @@
 #include "drivers/protocol/durable_io.h"
 #include "drivers/protocol/json_whole.h"
 #include "machine/job_id.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp::machine {
 

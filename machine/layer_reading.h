@@ -22,7 +22,7 @@
 
 #include <string>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

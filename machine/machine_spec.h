@@ -21,7 +21,7 @@
 #include <optional>
 #include <string>
 
-#include "slicer/vectors/scan_settings.h"
+#include "core/scan_settings.h"
 
 namespace cloudrp::machine {
 

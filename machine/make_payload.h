@@ -15,7 +15,7 @@
 #pragma once
 
 #include "drivers/protocol/layer_payload.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

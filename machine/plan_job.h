@@ -16,7 +16,7 @@
 #include "machine/job_check.h"
 #include "machine/layer_reading.h"
 #include "machine/machine_spec.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

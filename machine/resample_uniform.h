@@ -20,7 +20,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

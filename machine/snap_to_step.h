@@ -17,7 +17,7 @@
 
 #include <cstddef>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine {
 

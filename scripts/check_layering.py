@@ -3,7 +3,7 @@
 
 Usage: scripts/check_layering.py [SOURCE_DIR]   (default: the directory above this script)
 
-Reads every .h and .cpp file of the source rooms (slicer, config, drivers/protocol,
+Reads every .h and .cpp file of the source rooms (core, slicer, config, drivers/protocol,
 drivers, sim, machine, console, app) and each `#include "ROOM/..."` line in it, and checks
 the included room against ALLOWED below (the room itself is always allowed; a few single
 headers are allowed to a room that may not use the rest of theirs). tests/, bench/ and
@@ -22,14 +22,15 @@ import sys
 # Room -> the rooms (or single headers) it may include besides itself. Keep in step with
 # docs/conventions.md ("Rooms and dependencies").
 ALLOWED = {
-    "slicer": set(),
-    "protocol": set(),
-    "config": {"protocol", "slicer/vectors/scan_settings.h"},
-    "drivers": {"protocol"},
-    "sim": {"protocol", "config", "slicer", "drivers/serial_port.h"},
-    "machine": {"drivers", "protocol", "config", "slicer"},
-    "console": {"machine", "sim", "drivers", "protocol", "config", "slicer"},
-    "app": {"console", "machine", "sim", "drivers", "protocol", "config", "slicer"},
+    "core": set(),
+    "slicer": {"core"},
+    "protocol": {"core"},
+    "config": {"core", "protocol"},
+    "drivers": {"core", "protocol"},
+    "sim": {"core", "protocol", "config", "slicer", "drivers/serial_port.h"},
+    "machine": {"core", "drivers", "protocol", "config", "slicer"},
+    "console": {"core", "machine", "sim", "drivers", "protocol", "config", "slicer"},
+    "app": {"core", "console", "machine", "sim", "drivers", "protocol", "config", "slicer"},
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
@@ -46,7 +47,7 @@ def room_of(path):
 def room_files(root):
     """(relative path, room) of every .h/.cpp file of the source rooms, sorted."""
     out = []
-    for top in ("slicer", "config", "drivers", "sim", "machine", "console", "app"):
+    for top in ("core", "slicer", "config", "drivers", "sim", "machine", "console", "app"):
         for d, _, names in os.walk(os.path.join(root, top)):
             for n in names:
                 if n.endswith((".h", ".cpp")):

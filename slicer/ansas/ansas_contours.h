@@ -63,7 +63,7 @@
 #include <vector>
 
 #include "slicer/ansas/ansas_params.h"
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp::ansas {
 

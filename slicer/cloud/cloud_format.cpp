@@ -4,8 +4,8 @@
 #include <cctype>
 #include <string>
 
-#include "slicer/cloud/parse_number.h"
-#include "slicer/cloud/text_lines.h"
+#include "core/parse_number.h"
+#include "core/text_lines.h"
 
 namespace cloudrp {
 

@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "slicer/cloud/cloud_kdtree.h"
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

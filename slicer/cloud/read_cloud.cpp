@@ -5,8 +5,8 @@
 #include "slicer/cloud/read_pcd.h"
 #include "slicer/cloud/read_ply.h"
 #include "slicer/cloud/read_xyz.h"
-#include "slicer/cloud/text_lines.h"
-#include "slicer/io/format_error.h"
+#include "core/text_lines.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "slicer/cloud/finite_point.h"
-#include "slicer/cloud/parse_number.h"
-#include "slicer/cloud/text_lines.h"
-#include "slicer/io/format_error.h"
+#include "core/parse_number.h"
+#include "core/text_lines.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "slicer/cloud/finite_point.h"
-#include "slicer/io/atomic_file.h"
-#include "slicer/io/format_error.h"
+#include "core/atomic_file.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

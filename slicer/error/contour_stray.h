@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "slicer/cloud/point_cloud.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "slicer/geometry/region_index.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

@@ -40,8 +40,8 @@
 #include <vector>
 
 #include "slicer/error/scan_surface.h"
-#include "slicer/geometry/coord.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/coord.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

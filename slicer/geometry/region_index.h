@@ -22,7 +22,7 @@
 #include <limits>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

@@ -5,7 +5,7 @@
 // simple, oriented, sorted deterministically. Exact (Clipper, 64-bit integers).
 #pragma once
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

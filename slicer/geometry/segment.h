@@ -43,7 +43,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

@@ -11,7 +11,7 @@
 #include <limits>
 #include <string_view>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

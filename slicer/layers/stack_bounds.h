@@ -6,7 +6,7 @@
 // z_min = z_max = z_platform for an empty stack. O(vertices).
 #pragma once
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

@@ -9,8 +9,8 @@
 #include <limits>
 #include <sstream>
 
-#include "slicer/io/atomic_file.h"
-#include "slicer/io/format_error.h"
+#include "core/atomic_file.h"
+#include "core/format_error.h"
 #include "slicer/layers/stack_bounds.h"
 
 namespace cloudrp {

@@ -28,7 +28,7 @@
 #include <ostream>
 #include <string>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

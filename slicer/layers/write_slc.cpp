@@ -5,8 +5,8 @@
 #include <cstring>
 #include <limits>
 
-#include "slicer/io/atomic_file.h"
-#include "slicer/io/format_error.h"
+#include "core/atomic_file.h"
+#include "core/format_error.h"
 #include "slicer/layers/stack_bounds.h"
 
 namespace cloudrp {

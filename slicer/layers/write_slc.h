@@ -31,7 +31,7 @@
 #include <ostream>
 #include <string>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

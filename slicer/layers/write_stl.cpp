@@ -6,8 +6,8 @@
 #include <cstring>
 #include <limits>
 
-#include "slicer/io/atomic_file.h"
-#include "slicer/io/format_error.h"
+#include "core/atomic_file.h"
+#include "core/format_error.h"
 #include "slicer/layers/triangulate_contours.h"
 
 namespace cloudrp {

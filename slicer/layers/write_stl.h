@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

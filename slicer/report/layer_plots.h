@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 #include "slicer/report/svg_plot.h"
 
 namespace cloudrp {

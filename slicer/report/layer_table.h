@@ -21,7 +21,7 @@
 
 #include "slicer/error/part_surface_error.h"
 #include "slicer/error/shape_error.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

@@ -21,7 +21,7 @@
 
 #include "slicer/cloud/outliers.h"
 #include "slicer/cloud/point_cloud.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp {
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace cloudrp {
 

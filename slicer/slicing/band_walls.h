@@ -34,7 +34,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "slicer/geometry/clean_contours.h"
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 #include "slicer/slicing/z_sorted_cloud.h"
 
 namespace cloudrp {

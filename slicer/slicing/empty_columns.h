@@ -19,7 +19,7 @@
 // Deterministic. O(points + cells).
 #pragma once
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 #include "slicer/slicing/z_sorted_cloud.h"
 
 namespace cloudrp {

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "slicer/ansas/ansas_params.h"
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 #include "slicer/slicing/contour_method.h"
 #include "slicer/slicing/medial_points.h"
 

@@ -25,7 +25,7 @@
 #include "slicer/cloud/point_cloud.h"
 #include "slicer/error/scan_surface.h"
 #include "slicer/error/shape_error.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 #include "slicer/slicing/build_frame.h"
 #include "slicer/slicing/contour_method.h"
 

@@ -29,7 +29,7 @@
 #pragma once
 
 #include "slicer/error/scan_surface.h"
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

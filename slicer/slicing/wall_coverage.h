@@ -14,7 +14,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 
 namespace cloudrp {
 

@@ -23,8 +23,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
-#include "slicer/vectors/scan_settings.h"
+#include "core/coord.h"
+#include "core/scan_settings.h"
 
 namespace cloudrp {
 

@@ -24,8 +24,8 @@
 
 #include <vector>
 
-#include "slicer/geometry/coord.h"
-#include "slicer/vectors/scan_settings.h"
+#include "core/coord.h"
+#include "core/scan_settings.h"
 
 namespace cloudrp {
 

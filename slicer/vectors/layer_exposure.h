@@ -13,7 +13,7 @@
 // more than 1e-9 relative: such a layer gets the E reported, never a silent one.
 #pragma once
 
-#include "slicer/vectors/scan_settings.h"
+#include "core/scan_settings.h"
 
 namespace cloudrp {
 

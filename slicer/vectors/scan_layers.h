@@ -24,9 +24,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 #include "slicer/vectors/layer_exposure.h"
-#include "slicer/vectors/scan_settings.h"
+#include "core/scan_settings.h"
 
 namespace cloudrp {
 

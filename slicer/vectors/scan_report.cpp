@@ -1,7 +1,7 @@
 #include "slicer/vectors/scan_report.h"
 
-#include "slicer/io/atomic_file.h"
-#include "slicer/io/format_error.h"
+#include "core/atomic_file.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 #include "slicer/geometry/segment.h"
 
 namespace cloudrp {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "machine/make_payload.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::testing {
 

@@ -3,7 +3,7 @@
 #include <cerrno>
 
 #include "drivers/protocol/durable_io.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "machine/job_id.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 #include "tests/machine/test_stacks.h"
 
 using namespace cloudrp;

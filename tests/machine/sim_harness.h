@@ -28,7 +28,7 @@
 #include <thread>
 #include <vector>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 #include "tests/support/temp_dir.h"
 
 namespace cloudrp::machine::testing {

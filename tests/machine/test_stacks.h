@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::machine::testing {
 

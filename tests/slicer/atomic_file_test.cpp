@@ -1,7 +1,7 @@
 // AtomicFile: a temporary of a unique name made exclusively (NAME.PID.RANDOM.tmp), synced
 // and renamed into place, the directory synced; every failure is a FormatError naming the
 // file; no temporary is ever left behind.
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <type_traits>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp::test {
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "slicer/cloud/read_cloud.h"
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 namespace {

@@ -9,7 +9,7 @@
 #include <limits>
 #include <string>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 namespace {

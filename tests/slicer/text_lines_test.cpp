@@ -1,4 +1,4 @@
-#include "slicer/cloud/text_lines.h"
+#include "core/text_lines.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
+#include "core/coord.h"
 #include "slicer/was/nearest_point.h"
 #include "slicer/was/resample_loop.h"
 #include "slicer/was/segment_grid.h"

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 #include "slicer/layers/read_cli.h"
 
 namespace cloudrp {

@@ -15,7 +15,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 #include "slicer/layers/read_cli.h"
 
 namespace cloudrp {

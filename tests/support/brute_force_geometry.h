@@ -16,8 +16,8 @@
 #include <numbers>
 #include <vector>
 
-#include "slicer/geometry/coord.h"
-#include "slicer/layers/layer_stack.h"
+#include "core/coord.h"
+#include "core/layer_stack.h"
 
 namespace cloudrp::test {
 

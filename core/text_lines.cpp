@@ -1,9 +1,9 @@
-#include "slicer/cloud/text_lines.h"
+#include "core/text_lines.h"
 
 #include <cstring>
 #include <utility>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 

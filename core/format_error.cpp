@@ -1,4 +1,4 @@
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "slicer/layers/layer_stack.h"
+#include "core/layer_stack.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "slicer/cloud/parse_number.h"
+#include "core/parse_number.h"
 
 #include <charconv>
 #include <cstring>

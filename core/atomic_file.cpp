@@ -1,4 +1,4 @@
-#include "slicer/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "slicer/io/format_error.h"
+#include "core/format_error.h"
 
 namespace cloudrp {
 
