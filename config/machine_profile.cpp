@@ -1,5 +1,7 @@
 #include "config/machine_profile.h"
 
+#include "core/units.h"
+
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -270,7 +272,7 @@ void read_scan(const Reader& r, const YAML::Node& n, ScanSettings& s, bool& in_s
 
 }  // namespace
 
-std::uint32_t to_um(double mm) { return static_cast<std::uint32_t>(std::llround(mm * 1000.0)); }
+std::uint32_t to_um(double mm) { return static_cast<std::uint32_t>(units::mm_to_um(mm)); }
 
 MachineProfile parse_profile(std::string_view yaml_text, const std::string& source) {
   YAML::Node root;

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "drivers/protocol/crc32.h"
+#include "core/units.h"
 #include "drivers/protocol/register_device.h"
 
 namespace cloudrp::drivers {
@@ -154,7 +155,7 @@ void MachineClient::refuse(const std::string& what, const Outcome& o) {
       break;
     case Result::bad_payload: why += fmt::format(" (at word {})", d); break;
     case Result::thickness:
-      why += fmt::format(" ({} mm)", d / 1e6);
+      why += fmt::format(" ({} mm)", units::nm_to_mm(static_cast<double>(d)));
       next = "re-slice within the machine's thickness range";
       break;
     case Result::envelope:

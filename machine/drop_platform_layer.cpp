@@ -1,5 +1,7 @@
 #include "machine/drop_platform_layer.h"
 
+#include "core/units.h"
+
 #include <cmath>
 
 namespace cloudrp::machine {
@@ -7,7 +9,7 @@ namespace cloudrp::machine {
 bool drop_platform_layer(LayerStack& job) {
   if (job.empty()) return false;
   const Layer& first = job.layers.front();
-  if (std::fabs(job.thickness(0)) > 1e-6 || !first.contours.empty() ||
+  if (std::fabs(job.thickness(0)) > units::kSameHeight_mm || !first.contours.empty() ||
       !first.open_polylines.empty() || !first.hatches.empty())
     return false;
   job.z_platform = first.z_top;

@@ -8,13 +8,14 @@
 #include <limits>
 
 #include "machine/resample_uniform.h"
+#include "core/units.h"
 #include "machine/snap_to_step.h"
 
 namespace cloudrp::machine {
 
 namespace {
 
-constexpr double kTol_mm = 1e-6;  // 1 nm
+constexpr double kTol_mm = units::kSameHeight_mm;
 
 struct Extreme {
   std::size_t count = 0;    // layers beyond the limit

@@ -7,12 +7,13 @@
 #include <map>
 
 #include "machine/drop_platform_layer.h"
+#include "core/units.h"
 
 namespace cloudrp::machine {
 
 namespace {
 
-constexpr double kTol_mm = 1e-6;  // 1 nm, as drop_platform_layer and job_check
+constexpr double kTol_mm = units::kSameHeight_mm;
 
 bool has_geometry(const Layer& l) {
   return !l.contours.empty() || !l.open_polylines.empty() || !l.hatches.empty();
@@ -22,7 +23,7 @@ bool has_geometry(const Layer& l) {
 std::int64_t common_spacing_nm(const LayerStack& job) {
   std::map<std::int64_t, std::size_t> count;
   for (std::size_t i = 1; i < job.size(); ++i)
-    ++count[std::llround((job.layers[i].z_top - job.layers[i - 1].z_top) * 1e6)];
+    ++count[units::mm_to_nm(job.layers[i].z_top - job.layers[i - 1].z_top)];
   std::int64_t best = 0;
   std::size_t best_n = 0;
   for (const auto& [nm, n] : count)  // ascending nm: a tie keeps the thinner
@@ -61,7 +62,7 @@ LayerReading apply_layer_reading(LayerStack& job) {
     if (!(job.layers[i].z_top > job.layers[i - 1].z_top + kTol_mm)) return r;  // out of order
   const std::int64_t spacing = common_spacing_nm(job);
   r.kind = LayerReading::Kind::slice_heights;
-  r.spacing_mm = static_cast<double>(spacing) / 1e6;
+  r.spacing_mm = units::nm_to_mm(static_cast<double>(spacing));
   r.platform_mm = job.layers[0].z_top;
   r.file_top_mm = job.layers.back().z_top;
   job.z_platform = job.layers[0].z_top;

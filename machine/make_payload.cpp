@@ -1,5 +1,7 @@
 #include "machine/make_payload.h"
 
+#include "core/units.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -15,7 +17,7 @@ std::int32_t wire(std::int64_t nm, double z_top_mm, const char* what) {
   if (nm > kMax || nm < -kMax)
     throw std::range_error(fmt::format(
         "layer at z = {:.6f} mm: {} {:.6f} mm is beyond the wire's +-2147.483647 mm", z_top_mm,
-        what, static_cast<double>(nm) / 1e6));
+        what, units::nm_to_mm(static_cast<double>(nm))));
   return static_cast<std::int32_t>(nm);
 }
 
@@ -23,7 +25,7 @@ std::int64_t mm_to_nm(double mm, double z_top_mm, const char* what) {
   if (!std::isfinite(mm) || std::fabs(mm) > 2147.0)
     throw std::range_error(
         fmt::format("layer at z = {} mm: {} {} mm does not fit the wire", z_top_mm, what, mm));
-  return std::llround(mm * 1e6);
+  return units::mm_to_nm(mm);
 }
 
 // A figure of the exposure as the wire carries it: v · scale, a whole u32 (W -> mW,
@@ -60,7 +62,7 @@ protocol::LayerPayload make_payload(const cloudrp::Layer& layer, double z_bottom
   if (exposure) {
     protocol::ScanVectors v;
     const double z = layer.z_top;
-    v.hatch_spacing_nm = scaled(exposure->hatch_spacing_mm, 1e6, z, "hatch spacing (mm)");
+    v.hatch_spacing_nm = scaled(exposure->hatch_spacing_mm, units::kNmPerMm, z, "hatch spacing (mm)");
     v.contour = {scaled(exposure->contour_power_w, 1e3, z, "contour power (W)"),
                  scaled(exposure->contour_speed_mm_s, 1e3, z, "contour speed (mm/s)")};
     v.hatch = {scaled(exposure->hatch_power_w, 1e3, z, "hatch power (W)"),

@@ -1,5 +1,7 @@
 #include "machine/resample_uniform.h"
 
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,7 +10,7 @@
 namespace cloudrp::machine {
 
 namespace {
-constexpr double kTol_mm = 1e-6;          // 1 nm
+constexpr double kTol_mm = units::kSameHeight_mm;
 constexpr double kMaxLayers = 1e8;        // refuse absurd requests before allocating
 }  // namespace
 

@@ -1,12 +1,14 @@
 #include "machine/snap_to_step.h"
 
+#include "core/units.h"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace cloudrp::machine {
 
 namespace {
-constexpr double kSameZ_mm = 1e-6;  // 1 nm: closer than this counts as already on the step
+constexpr double kSameZ_mm = units::kSameHeight_mm;  // closer than this: already on the step
 }
 
 SnappedStack snap_to_step(const LayerStack& job, double step_mm) {

@@ -1,5 +1,8 @@
 #include "machine/wire_check.h"
 
+#include "core/units.h"
+#include "drivers/protocol/layer_payload.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,11 +16,11 @@ namespace cloudrp::machine {
 namespace {
 
 constexpr std::int64_t kWireMax = std::numeric_limits<std::int32_t>::max();  // nm
-constexpr std::int64_t kTolNm = 10;  // the machine's rounding allowance (docs/protocol.md)
+constexpr std::int64_t kTolNm = protocol::kRoundingAllowance_nm;
 
 std::int64_t nm_of(double mm) {
   if (!std::isfinite(mm) || std::fabs(mm) > 9e9) return std::numeric_limits<std::int64_t>::max();
-  return std::llround(mm * 1e6);
+  return units::mm_to_nm(mm);
 }
 
 bool off_wire(std::int64_t nm) { return nm > kWireMax || nm < -kWireMax; }

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "drivers/protocol/crc32.h"
+#include "core/units.h"
 #include "sim/vector_check.h"
 
 namespace cloudrp::sim {
@@ -21,7 +22,7 @@ using protocol::Result;
 namespace reg = protocol::reg;
 
 namespace {
-constexpr std::int64_t kTolNm = 10;  // thickness and z tolerance: rounding of mm doubles
+constexpr std::int64_t kTolNm = protocol::kRoundingAllowance_nm;
 }
 
 SimMachine::SimMachine(const config::MachineProfile& profile, SimOptions options)
@@ -331,9 +332,9 @@ SimMachine::Outcome SimMachine::chunk(std::span<const std::uint16_t> w) {
 SimMachine::Outcome SimMachine::check_layer(const protocol::LayerPayload& p) const {
   const auto& L = profile_.layers;
   const std::int64_t t = p.thickness_nm;
-  const std::int64_t mn = std::llround(L.min_thickness_mm * 1e6);
-  const std::int64_t mx = std::llround(L.max_thickness_mm * 1e6);
-  const std::int64_t step = std::llround(L.step_mm * 1e6);
+  const std::int64_t mn = units::mm_to_nm(L.min_thickness_mm);
+  const std::int64_t mx = units::mm_to_nm(L.max_thickness_mm);
+  const std::int64_t step = units::mm_to_nm(L.step_mm);
   bool ok = t >= mn - kTolNm && t <= mx + kTolNm;
   if (ok && step > 0) {
     const std::int64_t r = (t - mn) % step;
@@ -341,7 +342,7 @@ SimMachine::Outcome SimMachine::check_layer(const protocol::LayerPayload& p) con
   }
   if (!ok) return {Result::thickness, p.thickness_nm};
   const std::int64_t ztop = p.z_top_nm;
-  const std::int64_t zmax = std::llround(profile_.build_envelope_mm[2] * 1e6);
+  const std::int64_t zmax = units::mm_to_nm(profile_.build_envelope_mm[2]);
   if (ztop > zmax + kTolNm || ztop - t < -kTolNm)
     return {Result::envelope, static_cast<std::uint32_t>(p.z_top_nm)};
   if (!committed_.empty() && p.z_top_nm <= committed_.back().z_nm)
@@ -513,8 +514,8 @@ void SimMachine::build_layer(std::unique_lock<std::mutex>& lock, bool take_time)
     BuildRecord b;
     b.layer = index;
     b.z_nm = d.payload->z_top_nm;
-    b.z_mm = d.payload->z_top_nm / 1e6;
-    b.thickness_mm = d.payload->thickness_nm / 1e6;
+    b.z_mm = units::nm_to_mm(d.payload->z_top_nm);
+    b.thickness_mm = units::nm_to_mm(d.payload->thickness_nm);
     b.loops = d.payload->loops.size();
     b.vertices = d.payload->vertex_count();
     b.crc = committed_[index].crc;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slicer/geometry/region_index.h"
+#include "core/units.h"
 #include "slicer/geometry/region_ops.h"
 #include "slicer/geometry/segment.h"
 
@@ -16,7 +17,7 @@ namespace {
 
 constexpr double kTolMm = 1e-3;  // 1 µm: rounding of the sender's offsets and clipping
 
-Eigen::Vector2d mm(const protocol::Vertex& v) { return {v.x_nm / 1e6, v.y_nm / 1e6}; }
+Eigen::Vector2d mm(const protocol::Vertex& v) { return {units::nm_to_mm(v.x_nm), units::nm_to_mm(v.y_nm)}; }
 
 struct Segment {
   Eigen::Vector2d a, b;
@@ -75,7 +76,7 @@ class SegmentGrid {
 VectorFigures check_vectors(const protocol::LayerPayload& p, double jump_speed_mm_s) {
   VectorFigures f;
   const protocol::ScanVectors& v = *p.vectors;
-  const double h = v.hatch_spacing_nm / 1e6;
+  const double h = units::nm_to_mm(v.hatch_spacing_nm);
   f.hatches = v.hatches.size();
 
   Paths loops;
@@ -103,7 +104,7 @@ VectorFigures check_vectors(const protocol::LayerPayload& p, double jump_speed_m
     vectors.push_back(s);
   }
   f.vector_mm = f.contour_mm + f.hatch_mm;
-  const double t = p.thickness_nm / 1e6;
+  const double t = units::nm_to_mm(p.thickness_nm);
   const double hatch_w = v.hatch.power_mw / 1e3, hatch_v = v.hatch.speed_um_s / 1e3;
   f.energy_j_mm3 = hatch_w / (hatch_v * h * t);
   f.scan_s = f.contour_mm / (v.contour.speed_um_s / 1e3) + f.hatch_mm / hatch_v +

@@ -34,6 +34,10 @@
 
 namespace cloudrp::protocol {
 
+// The allowance a machine gives a payload's thickness and z for the rounding of mm
+// doubles to nm on the way (docs/protocol.md): the simulator checks with it, and so does
+// the controller's own wire check before sending.
+inline constexpr std::int64_t kRoundingAllowance_nm = 10;
 inline constexpr std::uint16_t kPayloadFormat = 1;         // loops only
 inline constexpr std::uint16_t kPayloadFormatVectors = 2;  // loops, hatches, exposure (1.3)
 

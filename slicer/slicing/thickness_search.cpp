@@ -1,5 +1,7 @@
 #include "slicer/slicing/thickness_search.h"
 
+#include "core/units.h"
+
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/geometry/region_ops.h"
 #include "slicer/slicing/band_walls.h"
@@ -37,8 +39,9 @@ ThicknessSearch::ThicknessSearch(const ZSortedCloud& cloud, std::vector<std::uin
 
 double ThicknessSearch::snap_top(double z_top, bool up) const {
   if (p_.step <= 0) return z_top;
-  const double m = (z_top - z_platform_) / p_.step;
-  const double r = up ? std::ceil(m - 1e-9) : std::floor(m + 1e-9);
+  // A top within the one same-height tolerance of a grid line is on it (units.h).
+  const double m = (z_top - z_platform_) / p_.step, same = units::kSameHeight_mm / p_.step;
+  const double r = up ? std::ceil(m - same) : std::floor(m + same);
   return z_platform_ + r * p_.step;
 }
 
