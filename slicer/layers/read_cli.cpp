@@ -1,9 +1,10 @@
 #include "slicer/layers/read_cli.h"
 
+#include "core/parse_number.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -175,9 +176,7 @@ class CliParser {
     while (!len_text.empty() && is_blank(static_cast<std::uint8_t>(len_text.back())))
       len_text.remove_suffix(1);
     std::uint64_t len = 0;
-    auto [end, ec] = std::from_chars(len_text.data(), len_text.data() + len_text.size(), len);
-    if (ec != std::errc() || end != len_text.data() + len_text.size() ||
-        len > b_.size() - p) {
+    if (parse_uint64(len_text, len) != NumberStatus::ok || len > b_.size() - p) {
       warn(Where{false, cmd.line}, "$$USERDATA length not usable; read up to the next $$");
       return false;
     }
@@ -216,14 +215,11 @@ class CliParser {
   }
 
   double number(const Field& f, const char* what) const {
-    std::string_view t = f.text;
-    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
     double v = 0;
-    auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || end != t.data() + t.size() ||
-        (ec != std::errc() && ec != std::errc::result_out_of_range))
+    const NumberStatus st = parse_double(f.text, v);  // core/parse_number.h, as the cloud readers
+    if (st == NumberStatus::not_a_number)
       fail_line(f.line, std::string(what) + ": '" + excerpt(f.text) + "' is not a number");
-    if (ec == std::errc::result_out_of_range || !std::isfinite(v))
+    if (st == NumberStatus::out_of_range || !std::isfinite(v))
       fail_line(f.line, std::string(what) + ": '" + excerpt(f.text) + "' is not finite");
     return v;
   }
