@@ -134,7 +134,7 @@ void read_layers(const Reader& r, const YAML::Node& n, LayerLimits& out) {
     if (out.variable && out.step_mm > 0) {
       const double span_um = std::round((out.max_thickness_mm - out.min_thickness_mm) * 1000.0);
       const double step_um = std::round(out.step_mm * 1000.0);
-      if (span_um > 0 && std::fmod(span_um, step_um) != 0.0)
+      if (span_um > 0 && !units::on_step(span_um, step_um))  // whole µm: exact
         r.fail("layers.step",
                fmt::format("{} mm does not divide max_thickness - min_thickness = {} mm",
                            st.Scalar(), span_um / 1000.0));

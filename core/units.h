@@ -30,4 +30,12 @@ inline double um_to_mm(double um) { return um / kUmPerMm; }
 // Whether two heights (mm) are one (within kSameHeight_mm).
 inline bool same_height(double a_mm, double b_mm) { return std::fabs(a_mm - b_mm) <= kSameHeight_mm; }
 
+// Whether x lies on the grid origin + k·step (any whole k), within tol: a thickness or a
+// top on a machine's step. All in one unit (mm, or nm with a tolerance in nm); step > 0.
+// The machine's checks, the profile's validation and the simulator all ask this.
+inline bool on_step(double x, double step, double origin = 0.0, double tol = kSameHeight_mm) {
+  const double k = (x - origin) / step;
+  return std::fabs(k - std::round(k)) * step <= tol;
+}
+
 }  // namespace cloudrp::units

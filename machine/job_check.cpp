@@ -60,8 +60,7 @@ void check_thickness(const LayerStack& job, const MachineSpec& m, const JobCheck
   LayerStack snapped_storage;
   const LayerStack* on_step = &job;
   if (m.thickness_step_mm > 0.0) {
-    const double k = m.min_thickness_mm / m.thickness_step_mm;
-    if (std::abs(k - std::round(k)) * m.thickness_step_mm > kTol_mm) {
+    if (!units::on_step(m.min_thickness_mm, m.thickness_step_mm)) {
       out.push_back({fmt::format("the machine's minimum {} mm is not a whole number of its {} mm "
                                  "steps, so layer tops on the step cannot give its thicknesses",
                                  m.min_thickness_mm, m.thickness_step_mm),

@@ -336,10 +336,9 @@ SimMachine::Outcome SimMachine::check_layer(const protocol::LayerPayload& p) con
   const std::int64_t mx = units::mm_to_nm(L.max_thickness_mm);
   const std::int64_t step = units::mm_to_nm(L.step_mm);
   bool ok = t >= mn - kTolNm && t <= mx + kTolNm;
-  if (ok && step > 0) {
-    const std::int64_t r = (t - mn) % step;
-    ok = r <= kTolNm || step - r <= kTolNm || t < mn;
-  }
+  if (ok && step > 0)
+    ok = units::on_step(static_cast<double>(t), static_cast<double>(step), static_cast<double>(mn),
+                        static_cast<double>(kTolNm));
   if (!ok) return {Result::thickness, p.thickness_nm};
   const std::int64_t ztop = p.z_top_nm;
   const std::int64_t zmax = units::mm_to_nm(profile_.build_envelope_mm[2]);

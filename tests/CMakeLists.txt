@@ -38,6 +38,7 @@ function(cloudrp_test_suite room)
   endforeach()
 endfunction()
 
+cloudrp_test_suite(core cloudrp_core)
 cloudrp_test_suite(slicer cloudrp_slicer TBB::tbb)
 cloudrp_test_suite(config cloudrp_config)
 cloudrp_test_suite(drivers cloudrp_drivers cloudrp_sim cloudrp_config cloudrp_machine)
