@@ -10,7 +10,7 @@
 // kSameHeight_mm: two layer tops (or a top and a grid step) closer than this are one
 // height — 1 nm, the coordinates' own resolution: nothing a file or the wire carries
 // tells two such heights apart. The wire's own allowance for a machine's rounding of mm
-// doubles (10 nm) is the protocol's (drivers/protocol/job_protocol.h), not this.
+// doubles (10 nm) is the protocol's (drivers/protocol/layer_payload.h), not this.
 #pragma once
 
 #include <cmath>

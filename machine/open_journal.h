@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "machine/build_plan.h"
 #include "machine/journal.h"
