@@ -117,9 +117,7 @@ void print_plan(const machine::BuildPlan& p, const machine::MachineSpec& m, cons
   if (p.mode == machine::BuildPlan::Mode::resampled) {
     fmt::print("  {} layers: the {} job layers resampled into uniform {} mm layers, {} vertices\n",
                p.layers.size(), job.size(), m.fixed_thickness_mm, p.vertices);
-    std::size_t thinner = 0;
-    for (std::size_t i = 0; i < job.size(); ++i)
-      thinner += job.thickness(i) < m.fixed_thickness_mm - 1e-9;
+    const std::size_t thinner = p.thinner_layers;
     if (thinner > 0)
       fmt::print("  note: {} job layers are thinner than {} mm and lose their detail; "
                  "`cloudrp resample {} --thickness {} -o OUT.cli --cloud CLOUD --tol EPS` "

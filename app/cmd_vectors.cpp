@@ -26,6 +26,7 @@
 #include <string>
 
 #include "app/command_registry.h"
+#include "core/units.h"
 #include "config/machine_profile.h"
 #include "machine/layer_reading.h"
 #include "core/atomic_file.h"
@@ -110,8 +111,8 @@ int run_vectors(const VectorsOptions& o) {
     if (in.zero_thickness) continue;
     v_lo = std::min(v_lo, in.hatch.speed_mm_s);
     v_hi = std::max(v_hi, in.hatch.speed_mm_s);
-    outside += in.thickness_mm < profile.layers.min_thickness_mm - 1e-9 ||
-               in.thickness_mm > profile.layers.max_thickness_mm + 1e-9;
+    outside += in.thickness_mm < profile.layers.min_thickness_mm - units::kSameHeight_mm ||
+               in.thickness_mm > profile.layers.max_thickness_mm + units::kSameHeight_mm;
   }
   const nlohmann::json& t = report["totals"];
   fmt::print("reading: {}\n", reading.describe());

@@ -19,10 +19,7 @@ nlohmann::json plan_json(const machine::PlannedJob& p, const machine::MachineSpe
   j["layers"] = b.layers.size();
   j["vertices"] = b.vertices;
   j["max_snap_shift_mm"] = b.max_snap_shift_mm;
-  std::size_t thinner = 0;
-  if (!spec.variable_thickness)
-    for (std::size_t i = 0; i < p.job.size(); ++i) thinner += p.job.thickness(i) < spec.fixed_thickness_mm - 1e-9;
-  j["thinner_layers"] = thinner;
+  j["thinner_layers"] = b.thinner_layers;
   j["build_time_s"] = b.build_time_s;
   j["timing_assumed"] = spec.timing_assumed;
   j["timing"] = {{"layer_s", spec.layer_time_s},

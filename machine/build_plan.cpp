@@ -1,5 +1,7 @@
 #include "machine/build_plan.h"
 
+#include "core/units.h"
+
 #include <cmath>
 #include <numeric>
 
@@ -103,6 +105,8 @@ BuildPlan build_plan(const LayerStack& job, const MachineSpec& m) {
     plan.mode = BuildPlan::Mode::resampled;
     plan.layers = std::move(uniform.stack);
     plan.source = std::move(uniform.source);
+    for (std::size_t i = 0; i < job.size(); ++i)
+      plan.thinner_layers += job.thickness(i) < m.fixed_thickness_mm - units::kSameHeight_mm;
   }
   plan.layer_time_s.reserve(plan.layers.size());
   for (std::size_t i = 0; i < info.size(); ++i) {

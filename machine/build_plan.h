@@ -51,6 +51,9 @@ struct BuildPlan {
   std::vector<double> layer_time_s;   // estimated time of each planned layer
   double build_time_s = 0.0;          // sum of layer_time_s
   double max_snap_shift_mm = 0.0;     // snapped: largest move of a z_top (<= step / 2)
+  // resampled: job layers thinner than the uniform thickness (by more than the one
+  // same-height tolerance, core/units.h), whose detail the resampling loses.
+  std::size_t thinner_layers = 0;
   std::size_t vertices = 0;           // contour + polyline vertices over all planned layers
   // A laser machine: the exposure of each planned layer (empty otherwise), what goes
   // with its vectors on the wire (payload format 2); layers whose E differs from the
