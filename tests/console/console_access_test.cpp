@@ -12,7 +12,7 @@ namespace {
 
 TEST(ConsoleAccess, AnAddressBeyondLoopbackNeedsATokenFile) {
   TempDir dir("console-access");
-  const auto r = machine::testing::run_cloudrp(
+  const auto r = cloudrp::testing::run_cloudrp(
       {"serve", "--machines", kProfiles.string(), "--state-dir", (dir.path / "state").string(), "--bind", "0.0.0.0:0"},
       dir.path);
   EXPECT_EQ(r.code, 1) << r.err;
@@ -43,7 +43,7 @@ TEST(ConsoleAccess, OneConsolePerStateDirectory) {
   TempDir dir("console-access");
   Server s(dir.path / "state", 20);
   ASSERT_TRUE(s.ready()) << s.err();
-  const auto r = machine::testing::run_cloudrp(
+  const auto r = cloudrp::testing::run_cloudrp(
       {"serve", "--machines", kProfiles.string(), "--state-dir", (dir.path / "state").string(), "--bind", "127.0.0.1:0"},
       dir.path);
   EXPECT_EQ(r.code, 1) << r.err;

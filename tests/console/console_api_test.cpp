@@ -200,8 +200,8 @@ TEST(ConsoleApi, AMachineAtAUriIsDrivenOverItsLink) {
                "tcp://127.0.0.1:0", "--state-dir", (dir.path / "sim").string(), "--layer-time-ms", "20",
                "--ready-file", (dir.path / "ready").string()},
               dir.path / "sim.out", dir.path / "sim.err");
-  ASSERT_TRUE(wait_until([&] { return !machine::testing::slurp(dir.path / "ready").empty(); }, 30s)) << sim.err();
-  std::string uri = machine::testing::slurp(dir.path / "ready");
+  ASSERT_TRUE(wait_until([&] { return !cloudrp::testing::read_text(dir.path / "ready").empty(); }, 30s)) << sim.err();
+  std::string uri = cloudrp::testing::read_text(dir.path / "ready");
   while (!uri.empty() && std::isspace(static_cast<unsigned char>(uri.back()))) uri.pop_back();
   Server s(dir.path / "state", 20, {"--connect", "sim-variable=" + uri});
   ASSERT_TRUE(s.ready()) << s.err();

@@ -16,17 +16,17 @@
 #include <vector>
 
 #include "slicer/layers/write_cli.h"
-#include "tests/machine/sim_harness.h"
+#include "tests/support/sim_harness.h"
 #include "tests/machine/test_stacks.h"
 
 namespace cloudrp::console::testing {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using cloudrp::machine::testing::Process;
-using cloudrp::machine::testing::scaled;
-using cloudrp::machine::testing::TempDir;
-using cloudrp::machine::testing::wait_until;
+using cloudrp::testing::Process;
+using cloudrp::testing::scaled;
+using cloudrp::testing::TempDir;
+using cloudrp::testing::wait_until;
 using nlohmann::json;
 
 inline const fs::path kProfiles = fs::path(CLOUDRP_SOURCE_DIR) / "config" / "profiles";
@@ -72,7 +72,7 @@ class Server {
       proc_->kill(SIGTERM);
       EXPECT_EQ(proc_->wait(60s), std::optional<int>(0)) << proc_->err();
     }
-    EXPECT_FALSE(machine::testing::sanitizer_report(proc_->err())) << proc_->err();
+    EXPECT_FALSE(cloudrp::testing::sanitizer_report(proc_->err())) << proc_->err();
   }
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
@@ -179,7 +179,7 @@ inline std::string cli_job(std::size_t n, double t, double cx = 50.0) {
 inline std::vector<std::size_t> builds_in_log(const fs::path& build_log, const std::string& machine_job_id,
                                               std::size_t layers) {
   std::vector<std::size_t> n(layers, 0);
-  std::istringstream in(machine::testing::slurp(build_log));
+  std::istringstream in(cloudrp::testing::read_text(build_log));
   std::string line;
   while (std::getline(in, line)) {
     const json j = json::parse(line, nullptr, false);

@@ -10,14 +10,14 @@ namespace {
 
 TEST(ConsoleSlice, TheSphereIsSlicedInTheBackgroundPlannedAndBuilt) {
   TempDir dir("console-slice");
-  const auto synth = machine::testing::run_cloudrp({"synth", "sphere", "-o", (dir.path / "sphere.ply").string()}, dir.path);
+  const auto synth = cloudrp::testing::run_cloudrp({"synth", "sphere", "-o", (dir.path / "sphere.ply").string()}, dir.path);
   ASSERT_EQ(synth.code, 0) << synth.err;
   Server s(dir.path / "state", 20);
   ASSERT_TRUE(s.ready()) << s.err();
   // A bad setting is refused before anything is stored.
-  EXPECT_EQ(s.upload("sphere.ply", machine::testing::slurp(dir.path / "sphere.ply"), "sim-variable",
+  EXPECT_EQ(s.upload("sphere.ply", cloudrp::testing::read_text(dir.path / "sphere.ply"), "sim-variable",
                      {{"tol", "-1"}}).status, 400);
-  const Reply up = s.upload("sphere.ply", machine::testing::slurp(dir.path / "sphere.ply"), "sim-variable",
+  const Reply up = s.upload("sphere.ply", cloudrp::testing::read_text(dir.path / "sphere.ply"), "sim-variable",
                             {{"tol", "0.08"}, {"min_layer", "0.04"}, {"method", "was"}, {"build_dir", "0,0,1"}});
   ASSERT_EQ(up.status, 201) << up.text;
   const std::int64_t id = up.body["id"];

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <set>
 
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::protocol {
 namespace {
@@ -43,10 +43,10 @@ struct SyncSpy {
 TEST(DurableIo, ANewDirectoryIsSyncedWithEveryParentItWasMadeIn) {
   TempDir d;
   SyncSpy spy;
-  const fs::path deep = d / "a" / "b" / "c";
+  const fs::path deep = d.path / "a" / "b" / "c";
   EXPECT_FALSE(create_directories_durably(deep));
   EXPECT_TRUE(fs::is_directory(deep));
-  for (const fs::path& p : {d / "a" / "b" / "c", d / "a" / "b", d / "a", d.path()})
+  for (const fs::path& p : {d.path / "a" / "b" / "c", d.path / "a" / "b", d.path / "a", d.path})
     EXPECT_TRUE(spy.saw(p)) << p << " not synced";
   // Existing ones are left alone.
   spy.synced.clear();
@@ -57,28 +57,28 @@ TEST(DurableIo, ANewDirectoryIsSyncedWithEveryParentItWasMadeIn) {
 TEST(DurableIo, AFailedSyncNamesThePathAndTheCall) {
   TempDir d;
   SyncSpy spy;
-  spy.fail_under = d.path();
-  const DurableFailure f = sync_directory(d.path());
+  spy.fail_under = d.path;
+  const DurableFailure f = sync_directory(d.path);
   ASSERT_TRUE(f);
   EXPECT_EQ(f.err, EIO);
-  EXPECT_EQ(f.message(), d.path().string() + ": fsync of the directory failed: Input/output error");
-  const int fd = ::open((d / "x").c_str(), O_WRONLY | O_CREAT, 0644);
-  const DurableFailure g = sync_file(fd, d / "x");
+  EXPECT_EQ(f.message(), d.path.string() + ": fsync of the directory failed: Input/output error");
+  const int fd = ::open((d.path / "x").c_str(), O_WRONLY | O_CREAT, 0644);
+  const DurableFailure g = sync_file(fd, d.path / "x");
   ::close(fd);
   ASSERT_TRUE(g);
   EXPECT_EQ(g.message().find('\n'), std::string::npos);
   EXPECT_NE(g.message().find("fsync failed"), std::string::npos) << g.message();
-  EXPECT_TRUE(create_directories_durably(d / "new"));  // its sync failed: reported
+  EXPECT_TRUE(create_directories_durably(d.path / "new"));  // its sync failed: reported
 }
 
 TEST(DurableIo, SyncsThatWorkReportNothing) {
   TempDir d;
-  const int fd = ::open((d / "x").c_str(), O_WRONLY | O_CREAT, 0644);
-  EXPECT_FALSE(sync_file(fd, d / "x"));
-  EXPECT_FALSE(sync_file_data(fd, d / "x"));
+  const int fd = ::open((d.path / "x").c_str(), O_WRONLY | O_CREAT, 0644);
+  EXPECT_FALSE(sync_file(fd, d.path / "x"));
+  EXPECT_FALSE(sync_file_data(fd, d.path / "x"));
   ::close(fd);
-  EXPECT_FALSE(sync_directory(d.path()));
-  EXPECT_EQ(sync_directory(d / "missing").err, ENOENT);
+  EXPECT_FALSE(sync_directory(d.path));
+  EXPECT_EQ(sync_directory(d.path / "missing").err, ENOENT);
 }
 
 }  // namespace

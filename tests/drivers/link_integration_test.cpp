@@ -11,7 +11,7 @@
 
 #include "drivers/machine_client.h"
 #include "tests/drivers/job_fixture.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::drivers {
 namespace {
@@ -43,12 +43,12 @@ struct Env {
     if (t == Transport::tcp) {
       server_uri = "tcp://127.0.0.1:0";
     } else {
-      pty = std::make_unique<PtyPair>(dir.path());
+      pty = std::make_unique<PtyPair>(dir.path);
       const std::string scheme = t == Transport::rtu ? "rtu://" : "serial://";
       server_uri = scheme + pty->b() + "?baud=115200";
       client_uri = scheme + pty->a() + "?baud=115200";
     }
-    sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", server_uri, extra);
+    sim = std::make_unique<SimProcess>(dir.path, "sim-variable", server_uri, extra);
     if (t == Transport::tcp) client_uri = sim->address();
   }
 
@@ -56,7 +56,7 @@ struct Env {
   void restart() {
     if (transport == Transport::tcp) server_uri = sim->address();
     sim.reset();
-    sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", server_uri,
+    sim = std::make_unique<SimProcess>(dir.path, "sim-variable", server_uri,
                                        std::vector<std::string>{"--layer-time-ms", "30"});
     ++restarts;
   }
@@ -111,7 +111,7 @@ Outcome run_job(Env& env, bool restart_when_dead) {
     } catch (const LinkError& e) {
       ++out.link_errors;
       link.reset();
-      if (restart_when_dead && !env.sim->child().alive()) env.restart();
+      if (restart_when_dead && !env.sim->child().running()) env.restart();
     }
   }
   ADD_FAILURE() << "job did not finish; sim log:\n" << env.sim->log();
@@ -120,7 +120,7 @@ Outcome run_job(Env& env, bool restart_when_dead) {
 
 // Every layer of the job logged exactly once, in order, with its geometry.
 void expect_each_layer_built_once(const Env& env) {
-  const auto lines = read_lines(env.dir / "state" / "build-log.jsonl");
+  const auto lines = read_lines(env.dir.path / "state" / "build-log.jsonl");
   ASSERT_EQ(lines.size(), static_cast<std::size_t>(kLayers));
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const auto j = nlohmann::json::parse(lines[i]);
@@ -168,7 +168,7 @@ TEST_P(DriverAgainstSim, BuildsTheJobThroughTheFault) {
     EXPECT_EQ(env.restarts, 0);
   }
   // The sim says on exit what it injected: the fault really happened.
-  ASSERT_TRUE(env.sim->child().alive()) << env.sim->log();
+  ASSERT_TRUE(env.sim->child().running()) << env.sim->log();
   env.sim->child().stop();
   const std::string log = env.sim->log();
   auto injected = [&](const std::string& what) {
@@ -225,7 +225,7 @@ TEST(OpenLink, BadUrisAreOneLineErrors) {
 
 TEST(OpenLink, ASilentPeerTimesOutAfterTheRetries) {
   TempDir dir;
-  PtyPair pty(dir.path());  // nobody on the machine's end
+  PtyPair pty(dir.path);  // nobody on the machine's end
   const auto t0 = Clock::now();
   try {
     open_link("rtu://" + pty.a() + "?baud=115200", {100, 2})->read_registers(0, 1);

@@ -16,7 +16,7 @@
 #include "sim/faulty_device.h"
 #include "sim/sim_machine.h"
 #include "tests/drivers/job_fixture.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::drivers {
 namespace {
@@ -35,7 +35,7 @@ struct Rig {
                std::int64_t error_at = -1)
       : prof_(profile(prof)) {
     sim::SimOptions o;
-    o.state_dir = dir / "state";
+    o.state_dir = dir.path / "state";
     o.layer_time_ms = layer_ms;
     o.queue_capacity = static_cast<std::uint16_t>(queue);
     o.error_at = error_at;
@@ -204,7 +204,7 @@ TEST(MachineClient, BuildsAJobAndLogsEveryLayerOnce) {
   const MachineStatus s = m.wait_for_completed(12, 30000);
   EXPECT_EQ(s.state, MachineState::done);
   EXPECT_EQ(s.last_committed, 11u);
-  const auto log = read_lines(rig.dir / "state" / "build-log.jsonl");
+  const auto log = read_lines(rig.dir.path / "state" / "build-log.jsonl");
   ASSERT_EQ(log.size(), 12u);
   for (std::size_t i = 0; i < log.size(); ++i) {
     const auto j = nlohmann::json::parse(log[i]);
@@ -230,7 +230,7 @@ TEST(MachineClient, AResentLayerIsRecognisedAndNotBuiltTwice) {
   m.send_layer(2, layers[2]);
   m.send_layer(3, layers[3]);
   m.wait_for_completed(4, 30000);
-  EXPECT_EQ(read_lines(rig.dir / "state" / "build-log.jsonl").size(), 4u);
+  EXPECT_EQ(read_lines(rig.dir.path / "state" / "build-log.jsonl").size(), 4u);
 }
 
 TEST(MachineClient, ACommitOutOfSequenceIsRefusedWithTheExpectedIndex) {
@@ -340,7 +340,7 @@ TEST(MachineClient, AMachineErrorFaultsTheJobUntilCleared) {
   for (std::uint32_t i = m.status().next_index(); i < 4; ++i) m.send_layer(i, layers[i]);
   s = m.wait_for_completed(4, 30000);
   EXPECT_EQ(s.state, MachineState::done);
-  EXPECT_EQ(read_lines(rig.dir / "state" / "build-log.jsonl").size(), 4u);
+  EXPECT_EQ(read_lines(rig.dir.path / "state" / "build-log.jsonl").size(), 4u);
 }
 
 TEST(MachineClient, AFullQueueIsWaitedOut) {
@@ -374,7 +374,7 @@ TEST(MachineClient, LayersTheMachineCannotBuildAreRefused) {
 TEST(MachineClient, BusyAnswersAreRetried) {
   TempDir dir;
   sim::SimOptions o;
-  o.state_dir = dir / "state";
+  o.state_dir = dir.path / "state";
   o.layer_time_ms = 1;
   sim::SimMachine machine(profile("sim-variable"), o);
   sim::FaultPlan plan;
@@ -388,7 +388,7 @@ TEST(MachineClient, BusyAnswersAreRetried) {
   m.begin_job(1, 1, 5);
   for (std::uint32_t i = 0; i < 5; ++i) EXPECT_FALSE(m.send_layer(i, layers[i]).duplicate);
   m.wait_for_completed(5, 30000);
-  EXPECT_EQ(read_lines(dir / "state" / "build-log.jsonl").size(), 5u);
+  EXPECT_EQ(read_lines(dir.path / "state" / "build-log.jsonl").size(), 5u);
 }
 
 TEST(MachineClient, ALargeLayerTravelsInManyChunks) {
@@ -406,7 +406,7 @@ TEST(MachineClient, ALargeLayerTravelsInManyChunks) {
   const SendResult r = m.send_layer(0, p);
   EXPECT_EQ(r.chunks, (protocol::encoded_words(p) + protocol::kChunkData - 1) / protocol::kChunkData);
   m.wait_for_completed(1, 30000);
-  const auto j = nlohmann::json::parse(read_lines(rig.dir / "state" / "build-log.jsonl").at(0));
+  const auto j = nlohmann::json::parse(read_lines(rig.dir.path / "state" / "build-log.jsonl").at(0));
   EXPECT_EQ(j["vertices"], 5000);
 }
 

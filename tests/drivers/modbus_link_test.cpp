@@ -17,26 +17,27 @@
 #include <chrono>
 #include <string>
 
-#include "drivers/protocol/machine_uri.h"
 #include "drivers/protocol/register_map.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/drivers/link_test_support.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::drivers {
 namespace {
 
 using namespace cloudrp::testing;
+using namespace cloudrp::drivers::testing;
 namespace reg = protocol::reg;
 
 std::unique_ptr<Link> open_uri(const std::string& uri, const LinkOptions& o) {
-  std::string why;
-  const auto u = protocol::parse_machine_uri(uri, &why);
-  if (!u) throw std::runtime_error(uri + ": " + why);
-  return open_modbus_link(*u, o);
+  return open_modbus_link(uri_of(uri), o);
 }
 
-LinkOptions options(int timeout_ms, int retries) { return {timeout_ms * slow_factor(), retries}; }
-
-bool one_line(const std::string& s) { return s.find('\n') == std::string::npos; }
+// A sim whose reply to its first request comes far later than a 300 ms link waits.
+std::unique_ptr<SimProcess> stalled_sim(const TempDir& dir) {
+  const int stall_ms = 3000 * slow_factor();
+  const std::vector<std::string> fault = {"--fault", "stall-ms=" + std::to_string(stall_ms) + "@1"};
+  return std::make_unique<SimProcess>(dir.path, "sim-variable", "tcp://127.0.0.1:0", fault);
+}
 
 // A loopback TCP socket the test holds: bound to a free port, listening or not.
 class HeldSocket {
@@ -74,7 +75,7 @@ class HeldSocket {
 
 TEST(ModbusLink, ReadsAndWritesTheSimsRegistersOverTcp) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   auto link = open_uri(sim.address(), options(1000, 2));
   EXPECT_EQ(link->describe(), sim.address());
   EXPECT_EQ(link->max_read(), protocol::kMaxReadCount);
@@ -91,8 +92,8 @@ TEST(ModbusLink, ReadsAndWritesTheSimsRegistersOverTcp) {
 
 TEST(ModbusLink, ReadsTheSimsRegistersOverRtu) {
   TempDir dir;
-  PtyPair pty(dir.path());
-  SimProcess sim(dir.path(), "sim-variable", "rtu://" + pty.b() + "?baud=115200");
+  PtyPair pty(dir.path);
+  SimProcess sim(dir.path, "sim-variable", "rtu://" + pty.b() + "?baud=115200");
   auto link = open_uri("rtu://" + pty.a() + "?baud=115200", options(1000, 2));
   EXPECT_EQ(link->read_registers(reg::magic, 2),
             (std::vector<std::uint16_t>{protocol::kMagic, protocol::kVersion}));
@@ -115,19 +116,8 @@ TEST(ModbusLink, ASilentPeerTimesOutAfterEveryRetryEachOnAFreshConnection) {
   HeldSocket silent(true);
   const LinkOptions o = options(150, 2);
   auto link = open_uri(silent.uri(), o);
-  const auto t0 = Clock::now();
-  try {
-    link->read_registers(reg::magic, 2);
-    FAIL() << "a peer that never answers gave an answer";
-  } catch (const LinkError& e) {
-    EXPECT_EQ(e.code(), LinkErrc::timeout) << e.what();
-    const std::string m = e.what();
-    EXPECT_NE(m.find(silent.uri()), std::string::npos) << m;
-    EXPECT_NE(m.find("3 tries"), std::string::npos) << m;
-    EXPECT_TRUE(one_line(m)) << m;
-  }
   // Three tries, each waiting the whole response timeout.
-  EXPECT_GE(Clock::now() - t0, std::chrono::milliseconds(3 * o.response_timeout_ms));
+  expect_times_out([&] { link->read_registers(reg::magic, 2); }, silent.uri(), o);
   // A late answer must not be taken for the next one: after each timeout the link
   // connected again, so the peer saw three connections (the first and two fresh ones).
   EXPECT_EQ(silent.take_pending(), 3);
@@ -135,7 +125,7 @@ TEST(ModbusLink, ASilentPeerTimesOutAfterEveryRetryEachOnAFreshConnection) {
 
 TEST(ModbusLink, ADeviceExceptionIsReportedWithItsCodeAndNotRetried) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   auto link = open_uri(sim.address(), options(1000, 3));
   try {
     link->read_registers(0xFF00, 16);  // beyond the readable registers
@@ -179,27 +169,22 @@ TEST(ModbusLink, CountsBeyondModbusLimitsAreRefusedBeforeSending) {
 
 TEST(ModbusLink, AStalledReplyIsResentAndTheResendAnswered) {
   TempDir dir;
-  // The first request's reply comes far later than the link waits.
-  const int stall_ms = 3000 * slow_factor();
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0",
-                 {"--fault", "stall-ms=" + std::to_string(stall_ms) + "@1"});
+  const auto sim = stalled_sim(dir);
   {
-    auto link = open_uri(sim.address(), options(300, 2));
+    auto link = open_uri(sim->address(), options(300, 2));
     const auto t0 = Clock::now();
     EXPECT_EQ(link->read_registers(reg::magic, 2),
               (std::vector<std::uint16_t>{protocol::kMagic, protocol::kVersion}));
     EXPECT_GE(Clock::now() - t0, std::chrono::milliseconds(300 * slow_factor()));
   }
-  sim.child().stop();
-  EXPECT_NE(sim.log().find("stall=1"), std::string::npos) << sim.log();
+  sim->child().stop();
+  EXPECT_EQ(injected(sim->log(), "stall"), 1) << sim->log();
 }
 
 TEST(ModbusLink, WithoutRetriesAStalledReplyIsATimeout) {
   TempDir dir;
-  const int stall_ms = 3000 * slow_factor();
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0",
-                 {"--fault", "stall-ms=" + std::to_string(stall_ms) + "@1"});
-  auto link = open_uri(sim.address(), options(300, 0));
+  const auto sim = stalled_sim(dir);
+  auto link = open_uri(sim->address(), options(300, 0));
   try {
     link->read_registers(reg::magic, 2);
     FAIL();
@@ -213,29 +198,26 @@ TEST(ModbusLink, WithoutRetriesAStalledReplyIsATimeout) {
 
 TEST(ModbusLink, CorruptRepliesAreRetriedUntilAGoodOneArrives) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0", {"--fault", "corrupt-every=2"});
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0", {"--fault", "corrupt-every=2"});
   {
     auto link = open_uri(sim.address(), options(1000, 3));
     for (int i = 0; i < 6; ++i)
       EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic) << i;
   }
   sim.child().stop();
-  const std::string log = sim.log();
-  const auto at = log.rfind("corrupt=");
-  ASSERT_NE(at, std::string::npos) << log;
-  EXPECT_GE(std::stoi(log.substr(at + 8)), 3) << log;
+  EXPECT_GE(injected(sim.log(), "corrupt"), 3) << sim.log();
 }
 
 TEST(ModbusLink, ADroppedConnectionIsReopenedOnTheNextRequest) {
   TempDir dir;
-  auto sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  auto sim = std::make_unique<SimProcess>(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   const std::string address = sim->address();
   auto link = open_uri(address, options(1000, 3));
   EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic);
   // The machine goes away (its end of the connection with it) and comes back on the
   // same port: the same link object carries on.
   sim.reset();
-  sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", address);
+  sim = std::make_unique<SimProcess>(dir.path, "sim-variable", address);
   EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic);
   // And reconnect() on request gives a working connection too.
   link->reconnect();
@@ -244,7 +226,7 @@ TEST(ModbusLink, ADroppedConnectionIsReopenedOnTheNextRequest) {
 
 TEST(ModbusLink, NoMachineAtAllIsReportedAfterTheRetries) {
   TempDir dir;
-  auto sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  auto sim = std::make_unique<SimProcess>(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   auto link = open_uri(sim->address(), options(200, 2));
   EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic);
   const std::string address = sim->address();

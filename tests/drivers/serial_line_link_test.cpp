@@ -10,35 +10,24 @@
 #include <chrono>
 #include <string>
 
-#include "drivers/protocol/machine_uri.h"
 #include "drivers/protocol/register_map.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/drivers/link_test_support.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::drivers {
 namespace {
 
 using namespace cloudrp::testing;
+using namespace cloudrp::drivers::testing;
 namespace reg = protocol::reg;
 
 std::unique_ptr<Link> open_uri(const std::string& uri, const LinkOptions& o) {
-  std::string why;
-  const auto u = protocol::parse_machine_uri(uri, &why);
-  if (!u) throw std::runtime_error(uri + ": " + why);
-  return open_serial_line_link(*u, o);
-}
-
-LinkOptions options(int timeout_ms, int retries) { return {timeout_ms * slow_factor(), retries}; }
-
-bool one_line(const std::string& s) { return s.find('\n') == std::string::npos; }
-
-int injected(const std::string& log, const std::string& what) {
-  const auto at = log.rfind(what + "=");
-  return at == std::string::npos ? -1 : std::stoi(log.substr(at + what.size() + 1));
+  return open_serial_line_link(uri_of(uri), o);
 }
 
 struct Rig {
-  explicit Rig(std::vector<std::string> faults = {}) : pty(dir.path()) {
-    sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", server(), faults);
+  explicit Rig(std::vector<std::string> faults = {}) : pty(dir.path) {
+    sim = std::make_unique<SimProcess>(dir.path, "sim-variable", server(), faults);
   }
   std::string server() const { return "serial://" + pty.b() + "?baud=115200"; }
   std::string client() const { return "serial://" + pty.a() + "?baud=115200"; }
@@ -62,25 +51,14 @@ TEST(SerialLineLink, ReadsAndWritesTheSimsRegisters) {
 
 TEST(SerialLineLink, ASilentDeviceTimesOutTheSyncAfterTheRetries) {
   TempDir dir;
-  PtyPair pty(dir.path());  // nobody on the machine's end
+  PtyPair pty(dir.path);  // nobody on the machine's end
   const LinkOptions o = options(150, 2);
-  const auto t0 = Clock::now();
-  try {
-    open_uri("serial://" + pty.a(), o);
-    FAIL() << "synced with nobody";
-  } catch (const LinkError& e) {
-    EXPECT_EQ(e.code(), LinkErrc::timeout) << e.what();
-    const std::string m = e.what();
-    EXPECT_NE(m.find(pty.a()), std::string::npos) << m;
-    EXPECT_NE(m.find("3 tries"), std::string::npos) << m;
-    EXPECT_TRUE(one_line(m)) << m;
-  }
-  EXPECT_GE(Clock::now() - t0, std::chrono::milliseconds(3 * o.response_timeout_ms));
+  expect_times_out([&] { open_uri("serial://" + pty.a(), o); }, pty.a(), o);
 }
 
 TEST(SerialLineLink, AMissingDeviceIsAConnectErrorNamingIt) {
   TempDir dir;
-  const std::string dev = (dir.path() / "no-such-tty").string();
+  const std::string dev = (dir.path / "no-such-tty").string();
   try {
     open_uri("serial://" + dev, options(150, 0));
     FAIL();
@@ -108,7 +86,7 @@ TEST(SerialLineLink, ARestartedDeviceIsSyncedAgainAndAnswers) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic);
   // The machine restarts on the same line: it no longer knows the link's numbering.
   rig.sim.reset();
-  rig.sim = std::make_unique<SimProcess>(rig.dir.path(), "sim-variable", rig.server());
+  rig.sim = std::make_unique<SimProcess>(rig.dir.path, "sim-variable", rig.server());
   EXPECT_EQ(link->read_registers(reg::magic, 2),
             (std::vector<std::uint16_t>{protocol::kMagic, protocol::kVersion}));
   link->reconnect();

@@ -386,7 +386,7 @@ TEST(JobRunner, TheIntentIsOnDiskBeforeTheMachineHearsOfTheJob) {
   EXPECT_EQ(r.outcome, RunResult::Outcome::done);
   EXPECT_TRUE(checked);
   // One intent record, before every confirmation.
-  const std::string text = slurp(b.journal_file());
+  const std::string text = read_text(b.journal_file());
   const auto intent = text.find("\"intent\":\"begin\"");
   ASSERT_NE(intent, std::string::npos) << text;
   EXPECT_EQ(text.find("intent", intent + 10), std::string::npos) << text;

@@ -9,10 +9,12 @@
 #include "machine/drop_platform_layer.h"
 #include "slicer/layers/read_cli.h"
 #include "slicer/layers/write_cli.h"
-#include "tests/machine/sim_harness.h"
+#include "tests/support/sim_harness.h"
 #include "tests/machine/test_stacks.h"
 
 namespace cloudrp::machine::testing {
+
+using namespace cloudrp::testing;  // the harness: TempDir, Process, SimProcess, run_cloudrp...
 
 // n layers, thicknesses whole micrometres in 0.03..0.33 mm (on sim-variable's 1 µm step
 // and within its 0.02..1.0 mm); layer i has one loop of 8 + i vertices, so every layer is

@@ -23,7 +23,7 @@ bool has_journal(const fs::path& dir) {
 std::map<std::string, std::string> contents(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file()) out[e.path().filename().string()] = slurp(e.path());
+    if (e.is_regular_file()) out[e.path().filename().string()] = read_text(e.path());
   return out;
 }
 

@@ -16,7 +16,7 @@ std::size_t confirmed_in_journal(const fs::path& state_dir) {
   if (!fs::exists(state_dir, ec)) return 0;
   for (const auto& e : fs::directory_iterator(state_dir, ec)) {
     if (e.path().extension() != ".journal") continue;
-    const std::string s = slurp(e.path());
+    const std::string s = read_text(e.path());
     std::size_t n = 0;
     for (std::size_t p = s.find("\"confirmed\""); p != std::string::npos; p = s.find("\"confirmed\"", p + 1)) ++n;
     return n;

@@ -35,16 +35,16 @@ TEST(SendTransports, ModbusRtuOverPtyPair) {
   TempDir d("send-rtu");
   PtyPair pty(d.path, "rtu");
   ASSERT_TRUE(pty.ready());
-  send_over("rtu://" + pty.a().string() + "?baud=115200&parity=N&slave=1",
-            "rtu://" + pty.b().string() + "?baud=115200&parity=N&slave=1", d);
+  send_over("rtu://" + pty.a() + "?baud=115200&parity=N&slave=1",
+            "rtu://" + pty.b() + "?baud=115200&parity=N&slave=1", d);
 }
 
 TEST(SendTransports, SerialLineOverPtyPair) {
   TempDir d("send-serial");
   PtyPair pty(d.path, "serial");
   ASSERT_TRUE(pty.ready());
-  send_over("serial://" + pty.a().string() + "?baud=115200",
-            "serial://" + pty.b().string() + "?baud=115200", d);
+  send_over("serial://" + pty.a() + "?baud=115200",
+            "serial://" + pty.b() + "?baud=115200", d);
 }
 
 TEST(SendTransports, DryRunNeedsNoMachine) {

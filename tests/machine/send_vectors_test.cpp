@@ -36,7 +36,7 @@ LayerStack laser_job() {
 
 std::vector<nlohmann::json> log_lines(const fs::path& p) {
   std::vector<nlohmann::json> out;
-  std::istringstream in(slurp(p));
+  std::istringstream in(read_text(p));
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) out.push_back(nlohmann::json::parse(line));
   return out;
@@ -93,7 +93,7 @@ TEST(SendVectors, HatchesToAMachineWithoutVectorsAreRefusedBeforeTheFirstLayer) 
   // A laser profile, but the machine on the link has no capability bit 4 (a sim run
   // with a profile without scan:): refused after the probe, before the first layer.
   const std::string uri = "tcp://127.0.0.1:" + std::to_string(free_tcp_port());
-  std::string laser_text = slurp(shipped_profile("sim-laser"));
+  std::string laser_text = read_text(shipped_profile("sim-laser"));
   const std::string plain = laser_text.substr(0, laser_text.find("\nscan:")) + "\n";
   const fs::path plain_profile = write_text(d.path / "plain.yaml", plain);
   Sim sim(d.path, "sim", plain_profile.string(), uri, d.path / "machine", 1);
@@ -105,5 +105,5 @@ TEST(SendVectors, HatchesToAMachineWithoutVectorsAreRefusedBeforeTheFirstLayer) 
   EXPECT_EQ(s.code, 1) << s.out << s.err;
   EXPECT_NE(s.err.find("does not take"), std::string::npos) << s.err;
   EXPECT_FALSE(fs::exists(d.path / "machine" / "build-log.jsonl") &&
-               !slurp(d.path / "machine" / "build-log.jsonl").empty());
+               !read_text(d.path / "machine" / "build-log.jsonl").empty());
 }

@@ -8,7 +8,7 @@
 #include <regex>
 
 #include "config/machine_profile.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::testing {
 namespace {
@@ -50,7 +50,7 @@ std::vector<int> mbpoll_values(const std::string& out) {
 
 TEST(IndependentClients, PymodbusAndMbpollReadTheIdentityOverTcp) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   const auto want = expected_identity("sim-variable");
   expect_pymodbus("tcp 127.0.0.1 " + std::to_string(sim.port()), want);
   std::string out;
@@ -64,8 +64,8 @@ TEST(IndependentClients, PymodbusAndMbpollReadTheIdentityOverTcp) {
 
 TEST(IndependentClients, PymodbusAndMbpollReadTheIdentityOverRtuOnAPty) {
   TempDir dir;
-  PtyPair pty(dir.path());
-  SimProcess sim(dir.path(), "sim-fixed", "rtu://" + pty.b() + "?baud=19200&parity=N&slave=7");
+  PtyPair pty(dir.path);
+  SimProcess sim(dir.path, "sim-fixed", "rtu://" + pty.b() + "?baud=19200&parity=N&slave=7");
   const auto want = expected_identity("sim-fixed");
   expect_pymodbus("rtu " + pty.a() + " 19200 7", want);
   std::string out;
@@ -79,7 +79,7 @@ TEST(IndependentClients, PymodbusAndMbpollReadTheIdentityOverRtuOnAPty) {
   run_command("mbpoll -m rtu -b 19200 -P none -a 8 -0 -r 0 -c 1 -1 -o 0.3 " + pty.a(), &out);
   EXPECT_NE(out.find("timed out"), std::string::npos) << out;
   EXPECT_GE(Clock::now() - t0, std::chrono::milliseconds(250));
-  EXPECT_TRUE(sim.child().alive());
+  EXPECT_TRUE(sim.child().running());
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::testing {
 namespace {
@@ -29,13 +29,13 @@ TEST(SimCli, HelpDocumentsEveryFault) {
 
 TEST(SimCli, BadInputIsOneLineNamingIt) {
   TempDir dir;
-  std::ofstream(dir / "bad.yaml") << "name: x\nconnection: tcp://127.0.0.1:1\nlayers: {variable: true}\n";
+  std::ofstream(dir.path / "bad.yaml") << "name: x\nconnection: tcp://127.0.0.1:1\nlayers: {variable: true}\n";
   const std::string prof = SimProcess::profile_path("sim-variable");
-  const std::string st = " --state-dir " + (dir / "st").string();
+  const std::string st = " --state-dir " + (dir.path / "st").string();
   struct Case {
     std::string args, want;
   } cases[] = {
-      {"sim --profile " + (dir / "bad.yaml").string() + st, "layers.min_thickness"},
+      {"sim --profile " + (dir.path / "bad.yaml").string() + st, "layers.min_thickness"},
       {"sim --profile " + prof + st + " --fault explode=1", "explode"},
       {"sim --profile " + prof + st + " --fault busy-every=0", "busy-every=0"},
       {"sim --profile " + prof + st + " --connect tcp://nowhere", "tcp://nowhere"},
@@ -54,7 +54,7 @@ TEST(SimCli, BadInputIsOneLineNamingIt) {
 
 TEST(SimCli, ProbeOfASilentLineIsOneLineError) {
   TempDir dir;  // a pty pair with nothing on the machine's end
-  PtyPair pty(dir.path());
+  PtyPair pty(dir.path);
   std::string out;
   EXPECT_EQ(run_command(exe() + " probe serial://" + pty.a() + " --timeout-ms 100 --retries 1", &out), 1);
   EXPECT_EQ(lines_of(out), 1) << out;
@@ -63,7 +63,7 @@ TEST(SimCli, ProbeOfASilentLineIsOneLineError) {
 
 TEST(SimCli, ProbePrintsATableOrOneJsonObject) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-fixed", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-fixed", "tcp://127.0.0.1:0");
   std::string out;
   ASSERT_EQ(run_command(exe() + " probe " + sim.address(), &out), 0) << out;
   EXPECT_NE(out.find("0.200 mm (fixed)"), std::string::npos) << out;
@@ -82,23 +82,22 @@ TEST(SimCli, ANonLoopbackBindIsWarnedAboutBeforeItIsBound) {
   TempDir dir;
   std::string out;
   const int rc = run_command("timeout 20 " + exe() + " sim --profile " + SimProcess::profile_path("sim-variable") +
-                                 " --state-dir " + (dir / "st").string() +
+                                 " --state-dir " + (dir.path / "st").string() +
                                  " --connect tcp://127.0.0.1:0 --bind 192.0.2.1",
                              &out);
   EXPECT_NE(rc, 0) << out;
   EXPECT_NE(out.find("warning: --bind 192.0.2.1 serves beyond this host, and the protocol has no "
                      "authentication"), std::string::npos) << out;
   // On loopback: no warning.
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   EXPECT_EQ(sim.log().find("warning"), std::string::npos) << sim.log();
 }
 
 TEST(SimCli, StopsCleanlyOnSigterm) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
-  sim.child().signal(SIGTERM);
-  const int st = sim.child().wait();
-  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << sim.log();
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
+  sim.child().kill(SIGTERM);
+  EXPECT_EQ(sim.child().wait(30s), 0) << sim.log();
   EXPECT_NE(sim.log().find("stopping on signal 15"), std::string::npos);
 }
 

@@ -22,7 +22,7 @@
 #include "drivers/protocol/durable_io.h"
 #include "sim/commit_journal.h"
 #include "tests/drivers/job_fixture.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::sim {
 namespace {
@@ -38,7 +38,7 @@ config::MachineProfile variable() {
 
 SimOptions opts(const TempDir& d, int layer_ms = 1) {
   SimOptions o;
-  o.state_dir = d / "state";
+  o.state_dir = d.path / "state";
   o.layer_time_ms = layer_ms;
   return o;
 }
@@ -98,7 +98,7 @@ TEST(SimMachine, ComesBackFromItsStateDirectory) {
   auto link = drivers::open_in_process_link(m);
   drivers::MachineClient c(*link);
   drivers::MachineStatus s = c.status();
-  const auto log = read_lines(d / "state" / "build-log.jsonl");
+  const auto log = read_lines(d.path / "state" / "build-log.jsonl");
   EXPECT_EQ(s.job_id, 42u);
   EXPECT_EQ(s.state, MachineState::paused);
   EXPECT_EQ(s.pause_cause, protocol::PauseCause::command);  // held as it was switched off
@@ -112,7 +112,7 @@ TEST(SimMachine, ComesBackFromItsStateDirectory) {
   c.send_layer(4, layers[4]);
   c.send_layer(5, layers[5]);
   EXPECT_EQ(c.wait_for_completed(6, 30000).state, MachineState::done);
-  const auto all = read_lines(d / "state" / "build-log.jsonl");
+  const auto all = read_lines(d.path / "state" / "build-log.jsonl");
   ASSERT_EQ(all.size(), 6u);
   for (std::size_t i = 0; i < all.size(); ++i)
     EXPECT_EQ(nlohmann::json::parse(all[i])["layer"], i);
@@ -252,10 +252,10 @@ void commit_three(const TempDir& d, const std::vector<protocol::LayerPayload>& l
   EXPECT_EQ(c.status().state, MachineState::building);
   // The build thread has recorded layer 0's start before the power goes.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (read_lines(d / "state" / "build-starts.jsonl").empty() &&
+  while (read_lines(d.path / "state" / "build-starts.jsonl").empty() &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  EXPECT_EQ(read_lines(d / "state" / "build-starts.jsonl").size(), 1u);
+  EXPECT_EQ(read_lines(d.path / "state" / "build-starts.jsonl").size(), 1u);
 }
 
 TEST(SimMachine, ARestartMidLayerHoldsTheJobInterruptedAndKeepsAPanelHold) {
@@ -283,7 +283,7 @@ TEST(SimMachine, ARestartBetweenLayersHoldsTheJobAsRestart) {
   const auto layers = ring_payloads(4, 0.1);
   commit_three(d, layers);
   // As if the power went before layer 0's start reached the disk: nothing half built.
-  std::ofstream(d / "state" / "build-starts.jsonl", std::ios::trunc);
+  std::ofstream(d.path / "state" / "build-starts.jsonl", std::ios::trunc);
   SimMachine m(variable(), opts(d, 60000));
   EXPECT_EQ(m.snapshot().state, MachineState::paused);
   EXPECT_EQ(m.snapshot().pause_cause, protocol::PauseCause::restart);
@@ -302,7 +302,7 @@ TEST(SimMachine, ATornLastLogLineIsCutAndTheLayerBuiltAgain) {
     for (std::uint32_t i = 0; i < 3; ++i) c.send_layer(i, layers[i]);
   }
   // Power cut while layer 0's line was being written.
-  std::ofstream(d / "state" / "build-log.jsonl", std::ios::app) << R"({"job":"000000000000002a","ru)";
+  std::ofstream(d.path / "state" / "build-log.jsonl", std::ios::app) << R"({"job":"000000000000002a","ru)";
   SimMachine m(variable(), opts(d, 1));
   auto link = drivers::open_in_process_link(m);
   drivers::MachineClient c(*link);
@@ -310,7 +310,7 @@ TEST(SimMachine, ATornLastLogLineIsCutAndTheLayerBuiltAgain) {
   c.begin_job(42, 7, 3);
   c.resume();
   c.wait_for_completed(3, 30000);
-  const auto log = read_lines(d / "state" / "build-log.jsonl");
+  const auto log = read_lines(d.path / "state" / "build-log.jsonl");
   ASSERT_EQ(log.size(), 3u);
   for (const auto& l : log) EXPECT_TRUE(nlohmann::json::accept(l)) << l;
 }
@@ -325,7 +325,7 @@ std::string read_file(const std::filesystem::path& p) {
 // The files in the state directory, by name.
 std::set<std::string> state_files(const TempDir& d) {
   std::set<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(d / "state")) names.insert(e.path().filename());
+  for (const auto& e : std::filesystem::directory_iterator(d.path / "state")) names.insert(e.path().filename());
   return names;
 }
 
@@ -338,7 +338,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   c.begin_job(42, 7, 12);
   const auto snapshot_inode = [&] {  // machine.json is replaced by rename when rewritten
     struct stat st {};
-    EXPECT_EQ(::stat((d / "state" / "machine.json").c_str(), &st), 0);
+    EXPECT_EQ(::stat((d.path / "state" / "machine.json").c_str(), &st), 0);
     return st.st_ino;
   };
   const auto before = snapshot_inode();
@@ -348,7 +348,7 @@ TEST(SimMachine, StateIsOneJournalPerJobAndASnapshotNotRewrittenPerLayer) {
   EXPECT_EQ(state_files(d), (std::set<std::string>{"build-log.jsonl", "build-starts.jsonl", "cloudrp.lock", "job-000000000000002a-1.journal",
                                                    "machine.json", "store-id"}));
   // Every commit is in the journal with its payload: one record each.
-  const auto bytes = read_file(d / "state" / "job-000000000000002a-1.journal");
+  const auto bytes = read_file(d.path / "state" / "job-000000000000002a-1.journal");
   const ScannedJournal j = scan_journal(bytes);
   ASSERT_EQ(j.commits.size(), 10u);
   EXPECT_EQ(j.good_end, bytes.size());
@@ -372,7 +372,7 @@ TEST(SimMachine, ATornJournalTailIsCutAndThatCommitNeverCounted) {
     for (std::uint32_t i = 0; i < 3; ++i) c.send_layer(i, layers[i]);
   }
   // Power cut while layer 3's record was being written: half of it reached the disk.
-  const auto file = d / "state" / "job-000000000000002a-1.journal";
+  const auto file = d.path / "state" / "job-000000000000002a-1.journal";
   const auto w3 = protocol::encode_payload(layers[3]);
   const std::string rec = encode_commit_record({3, protocol::crc32_words(w3),
                                                 static_cast<std::uint32_t>(w3.size()), 0}, w3);
@@ -396,7 +396,7 @@ TEST(SimMachine, ATornJournalTailIsCutAndThatCommitNeverCounted) {
   c.resume();
   c.send_layer(4, layers[4]);
   EXPECT_EQ(c.wait_for_completed(5, 30000).state, MachineState::done);
-  const auto log = read_lines(d / "state" / "build-log.jsonl");
+  const auto log = read_lines(d.path / "state" / "build-log.jsonl");
   ASSERT_EQ(log.size(), 5u);
   for (std::size_t i = 0; i < log.size(); ++i) EXPECT_EQ(nlohmann::json::parse(log[i])["layer"], i);
 }
@@ -404,7 +404,7 @@ TEST(SimMachine, ATornJournalTailIsCutAndThatCommitNeverCounted) {
 TEST(SimMachine, ACommitThatCouldNotBeWrittenIsTakenBackAndLaterOnesSurvive) {
   TempDir d;
   const auto layers = ring_payloads(4, 0.1);
-  const auto file = d / "state" / "job-000000000000002a-1.journal";
+  const auto file = d.path / "state" / "job-000000000000002a-1.journal";
   {
     SimMachine m(variable(), opts(d, 60000));  // builds nothing: only the journal grows
     auto link = drivers::open_in_process_link(m);
@@ -446,8 +446,8 @@ TEST(SimMachine, ACommitThatCouldNotBeWrittenIsTakenBackAndLaterOnesSurvive) {
 
 TEST(SimMachine, AStateDirectoryOfTheOlderFormatIsRefusedNotMisread) {
   TempDir d;
-  std::filesystem::create_directories(d / "state");
-  std::ofstream(d / "state" / "commits.jsonl") << "{}\n";
+  std::filesystem::create_directories(d.path / "state");
+  std::ofstream(d.path / "state" / "commits.jsonl") << "{}\n";
   try {
     SimMachine m(variable(), opts(d));
     FAIL();
@@ -459,8 +459,8 @@ TEST(SimMachine, AStateDirectoryOfTheOlderFormatIsRefusedNotMisread) {
 
 TEST(SimMachine, ADamagedStateFileIsAnErrorNamingIt) {
   TempDir d;
-  std::filesystem::create_directories(d / "state");
-  std::ofstream(d / "state" / "machine.json") << "{not json";
+  std::filesystem::create_directories(d.path / "state");
+  std::ofstream(d.path / "state" / "machine.json") << "{not json";
   try {
     SimMachine m(variable(), opts(d));
     FAIL();
@@ -499,7 +499,7 @@ TEST(SimMachine, AFailedSyncStopsTheJobWithAStorageFault) {
   drivers::MachineClient c(*link);
   const auto layers = ring_payloads(2, 0.1);
   c.begin_job(42, 7, 2);
-  const fs::path journal = d / "state" / "job-000000000000002a-1.journal";
+  const fs::path journal = d.path / "state" / "job-000000000000002a-1.journal";
   protocol::inject_sync_failure_for_tests([&](const fs::path& p) { return p == journal ? EIO : 0; });
   ::testing::internal::CaptureStderr();
   try {

@@ -8,7 +8,7 @@
 
 #include "drivers/machine_client.h"
 #include "tests/drivers/job_fixture.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::testing {
 namespace {
@@ -19,7 +19,7 @@ TEST(SlowSimRestart, SigkillMidJobLosesNothingAndBuildsNothingTwice) {
   TempDir dir;
   constexpr std::uint32_t kLayers = 10;
   const auto layers = ring_payloads(kLayers, 0.1);
-  auto sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", "tcp://127.0.0.1:0",
+  auto sim = std::make_unique<SimProcess>(dir.path, "sim-variable", "tcp://127.0.0.1:0",
                                           std::vector<std::string>{"--layer-time-ms", "60", "--queue", "10"});
   const std::string uri = sim->address();
   {
@@ -29,14 +29,13 @@ TEST(SlowSimRestart, SigkillMidJobLosesNothingAndBuildsNothingTwice) {
     for (std::uint32_t i = 0; i < 7; ++i) m.send_layer(i, layers[i]);
     m.wait_for_completed(3, 60000);
   }
-  sim->child().signal(SIGKILL);
-  const int st = sim->child().wait();
-  ASSERT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL);
-  const std::size_t logged = read_lines(dir / "state" / "build-log.jsonl").size();
+  sim->child().kill(SIGKILL);
+  ASSERT_EQ(sim->child().wait(30s), 128 + SIGKILL);
+  const std::size_t logged = read_lines(dir.path / "state" / "build-log.jsonl").size();
   EXPECT_GE(logged, 3u);
 
   // Same directory, same port.
-  sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", uri,
+  sim = std::make_unique<SimProcess>(dir.path, "sim-variable", uri,
                                      std::vector<std::string>{"--layer-time-ms", "20"});
   std::string out;
   ASSERT_EQ(run_command(std::string(CLOUDRP_EXE) + " probe " + uri + " --json", &out), 0) << out;
@@ -59,7 +58,7 @@ TEST(SlowSimRestart, SigkillMidJobLosesNothingAndBuildsNothingTwice) {
   for (std::uint32_t i = js.status.next_index(); i < kLayers; ++i) m.send_layer(i, layers[i]);
   EXPECT_EQ(m.wait_for_completed(kLayers, 60000).state, MachineState::done);
 
-  const auto lines = read_lines(dir / "state" / "build-log.jsonl");
+  const auto lines = read_lines(dir.path / "state" / "build-log.jsonl");
   ASSERT_EQ(lines.size(), kLayers);
   std::set<int> seen;
   for (const auto& l : lines) {
@@ -75,7 +74,7 @@ TEST(SlowSimRestart, RepeatedKillsDuringABuildStillBuildEachLayerOnce) {
   constexpr std::uint32_t kLayers = 8;
   const auto layers = ring_payloads(kLayers, 0.1);
   const std::vector<std::string> args = {"--layer-time-ms", "40", "--queue", "8"};
-  auto sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", "tcp://127.0.0.1:0", args);
+  auto sim = std::make_unique<SimProcess>(dir.path, "sim-variable", "tcp://127.0.0.1:0", args);
   const std::string uri = sim->address();
   std::uint32_t sent = 0;
   for (int round = 0; round < 4; ++round) {
@@ -90,14 +89,14 @@ TEST(SlowSimRestart, RepeatedKillsDuringABuildStillBuildEachLayerOnce) {
       m.wait_for([&](const drivers::MachineStatus& s) { return s.layers_completed > before ||
                                                                s.state == MachineState::done; },
                  60000);
-      sim->child().signal(SIGKILL);
-      sim->child().wait();
-      sim = std::make_unique<SimProcess>(dir.path(), "sim-variable", uri, args);
+      sim->child().kill(SIGKILL);
+      ASSERT_TRUE(sim->child().wait(30s));
+      sim = std::make_unique<SimProcess>(dir.path, "sim-variable", uri, args);
     } else {
       m.wait_for_completed(kLayers, 60000);
     }
   }
-  const auto lines = read_lines(dir / "state" / "build-log.jsonl");
+  const auto lines = read_lines(dir.path / "state" / "build-log.jsonl");
   ASSERT_EQ(lines.size(), kLayers);
   for (std::size_t i = 0; i < lines.size(); ++i)
     EXPECT_EQ(nlohmann::json::parse(lines[i])["layer"], i);

@@ -15,7 +15,7 @@
 
 #include "drivers/machine_client.h"
 #include "sim/modbus_pdu.h"
-#include "tests/sim/sim_harness.h"
+#include "tests/support/sim_harness.h"
 
 namespace cloudrp::testing {
 namespace {
@@ -56,7 +56,7 @@ void expect_serves(const std::string& uri) {
 
 TEST(SimRobustness, UnmappedReadsGetExceptionReplies) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   auto link = drivers::open_link(sim.address(), {2000, 1});
   // the first address past the readable block (51 since 1.2), a read running past it, ...
   for (auto [addr, count] : {std::pair<int, int>{protocol::reg::readable_end, 1}, {45, 10}, {0x80, 1}, {0x100, 4}, {65000, 100}}) {
@@ -84,7 +84,7 @@ TEST(SimRobustness, UnmappedReadsGetExceptionReplies) {
 
 TEST(SimRobustness, GarbageBytesOnTcpDoNotKillIt) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   std::mt19937 rng(11);
   // A well-behaved client stays connected throughout.
   auto steady = drivers::open_link(sim.address(), {2000 * slow_factor(), 3});
@@ -106,13 +106,13 @@ TEST(SimRobustness, GarbageBytesOnTcpDoNotKillIt) {
   send_bytes(fd, {0, 2, 0, 0, 0, 6, 1, 0x03, 0, 0, 0, 1});
   EXPECT_EQ(recv_some(fd).size(), 11u);
   ::close(fd);
-  EXPECT_TRUE(sim.child().alive());
+  EXPECT_TRUE(sim.child().running());
   expect_serves(sim.address());
 }
 
 TEST(SimRobustness, TwentyClientsAtOnce) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   constexpr int kClients = 20;
   std::barrier all_connected(kClients);
   std::atomic<int> good{0};
@@ -138,12 +138,12 @@ TEST(SimRobustness, TwentyClientsAtOnce) {
     });
   for (auto& t : threads) t.join();
   EXPECT_EQ(good.load(), kClients * 25);
-  EXPECT_TRUE(sim.child().alive());
+  EXPECT_TRUE(sim.child().running());
 }
 
 TEST(SimRobustness, ClientsThatVanishMidRequest) {
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0", {"--layer-time-ms", "5"});
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0", {"--layer-time-ms", "5"});
   // Half a frame, then gone.
   for (int i = 0; i < 10; ++i) {
     int fd = connect_tcp(sim.port());
@@ -170,14 +170,14 @@ TEST(SimRobustness, ClientsThatVanishMidRequest) {
   drivers::MachineClient m(*link);
   EXPECT_TRUE(m.begin_job(5, 5, 2).resumed);
   ::close(stuck);
-  EXPECT_TRUE(sim.child().alive());
+  EXPECT_TRUE(sim.child().running());
 }
 
 TEST(SimRobustness, GarbageOnTheSerialLinesDoesNotKillIt) {
   TempDir dir;
-  PtyPair rtu(dir.path(), "rtu"), line(dir.path(), "line");
-  SimProcess a(dir.path(), "sim-variable", "rtu://" + rtu.b() + "?baud=115200", {}, "state-rtu");
-  SimProcess b(dir.path(), "sim-variable", "serial://" + line.b() + "?baud=115200", {}, "state-line");
+  PtyPair rtu(dir.path, "rtu"), line(dir.path, "line");
+  SimProcess a(dir.path, "sim-variable", "rtu://" + rtu.b() + "?baud=115200", {}, "state-rtu");
+  SimProcess b(dir.path, "sim-variable", "serial://" + line.b() + "?baud=115200", {}, "state-line");
   std::mt19937 rng(5);
   for (const std::string& dev : {rtu.a(), line.a()}) {
     const int fd = ::open(dev.c_str(), O_RDWR | O_NOCTTY);
@@ -192,8 +192,8 @@ TEST(SimRobustness, GarbageOnTheSerialLinesDoesNotKillIt) {
   }
   expect_serves("rtu://" + rtu.a() + "?baud=115200");
   expect_serves("serial://" + line.a() + "?baud=115200");
-  EXPECT_TRUE(a.child().alive());
-  EXPECT_TRUE(b.child().alive());
+  EXPECT_TRUE(a.child().running());
+  EXPECT_TRUE(b.child().running());
 }
 
 // Modbus RTU function 16 (write multiple registers) of begin_job (owner 7, job 0xabcd,
@@ -214,8 +214,8 @@ std::vector<std::uint8_t> begin_job_frame(std::uint8_t slave) {
 
 TEST(SimRobustness, AnRtuBroadcastNeverChangesAJob) {
   TempDir dir;
-  PtyPair rtu(dir.path(), "rtu");
-  SimProcess sim(dir.path(), "sim-variable", "rtu://" + rtu.b() + "?baud=115200", {}, "state-rtu");
+  PtyPair rtu(dir.path, "rtu");
+  SimProcess sim(dir.path, "sim-variable", "rtu://" + rtu.b() + "?baud=115200", {}, "state-rtu");
   const std::string uri = "rtu://" + rtu.a() + "?baud=115200";
   auto state = [&] {
     auto link = drivers::open_link(uri, {2000 * slow_factor(), 3});
@@ -251,14 +251,14 @@ TEST(SimRobustness, AnRtuBroadcastNeverChangesAJob) {
   const auto begun = state();
   EXPECT_EQ(begun.job_id, 0xabcdu);
   EXPECT_EQ(begun.state, drivers::MachineState::receiving);
-  EXPECT_TRUE(sim.child().alive());
+  EXPECT_TRUE(sim.child().running());
 }
 
 TEST(SimRobustness, IdleConnectionsAtTheCapCannotLockTheOwnerOut) {
   // 64 connections (the cap) opened and left idle: the job's owner still gets in, and
   // the connection idle longest is the one closed for it.
   TempDir dir;
-  SimProcess sim(dir.path(), "sim-variable", "tcp://127.0.0.1:0");
+  SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   std::vector<int> idle;
   for (int i = 0; i < 64; ++i) {
     idle.push_back(connect_tcp(sim.port()));
@@ -277,7 +277,7 @@ TEST(SimRobustness, IdleConnectionsAtTheCapCannotLockTheOwnerOut) {
   char c;
   EXPECT_EQ(::recv(idle.front(), &c, 1, 0), 0);  // closed by the sim
   for (int fd : idle) ::close(fd);
-  EXPECT_TRUE(sim.child().alive());
+  EXPECT_TRUE(sim.child().running());
 }
 
 }  // namespace
