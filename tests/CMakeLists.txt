@@ -1,8 +1,14 @@
-# GoogleTest suites, one executable per room: tests/ROOM/*_test.cpp -> cloudrp_ROOM_tests.
-# Test files mirror the source they test (slicer/cloud/read_ply.cpp ->
-# tests/slicer/read_ply_test.cpp). Integration tests (tests/app, tests/sim,
-# tests/machine) run the real `cloudrp` executable and the real simulator over loopback
-# and pseudo-terminals; they find them through the definitions below.
+# GoogleTest suites, one executable per test file: tests/ROOM/.../NAME_test.cpp ->
+# cloudrp_test_NAME (NAME unique across the tree; a second one stops the configure).
+# Test files mirror the source they test, folder for folder (slicer/cloud/read_ply.cpp ->
+# tests/slicer/cloud/read_ply_test.cpp, drivers/protocol/machine_uri.cpp ->
+# tests/drivers/protocol/machine_uri_test.cpp); a test of several units sits with its main
+# subject (slicer/slicing/slice_cloud.h -> tests/slicer/slicing/slice_cloud_test.cpp).
+# Helpers used by one room's tests sit beside them; those of several rooms in
+# tests/support/ (sim_harness.h, temp_dir.h, ...). Integration tests (tests/app,
+# tests/sim, tests/machine, tests/drivers, tests/console) run the real `cloudrp`
+# executable and the real simulator over loopback and pseudo-terminals; they find them
+# through the definitions below.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -10,11 +16,15 @@ file(GLOB CLOUDRP_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sup
 
 # One executable per test file (cloudrp_test_NAME), so a broken file breaks only itself.
 function(cloudrp_test_suite room)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*_test.cpp)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*_test.cpp)
   foreach(src ${srcs})
     get_filename_component(name ${src} NAME_WE)
     string(REGEX REPLACE "_test$" "" name ${name})
     set(exe cloudrp_test_${name})
+    if(TARGET ${exe})
+      message(FATAL_ERROR "${src}: a second test file named ${name}_test.cpp (executables are "
+                          "named cloudrp_test_NAME, so NAME must be unique across tests/)")
+    endif()
     add_executable(${exe} ${src} ${CLOUDRP_TEST_SUPPORT})
     target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(${exe} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock

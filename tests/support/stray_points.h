@@ -1,5 +1,5 @@
 // stray_points.h — the stray points of issue 14, added to a clean cloud, for the outlier
-// tests (tests/slicer/outliers_test.cpp, tests/app/outliers_test.cpp).
+// tests (tests/slicer/cloud/outliers_test.cpp, tests/app/slice_outliers_test.cpp).
 //
 // add_sphere_strays(clean, centre, radius): the thesis sphere (radius 2 about the
 // origin) as a scanner with a shiny edge and a reflection would leave it: the clean

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/slicer/cloud_test_support.h"
+#include "tests/slicer/cloud/cloud_test_support.h"
 
 namespace cloudrp {
 namespace {

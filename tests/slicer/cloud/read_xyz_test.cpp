@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tests/slicer/cloud_test_support.h"
+#include "tests/slicer/cloud/cloud_test_support.h"
 
 namespace cloudrp {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "slicer/cloud/read_cloud.h"
 #include "slicer/cloud/write_cloud.h"
-#include "tests/slicer/cloud_test_support.h"
+#include "tests/slicer/cloud/cloud_test_support.h"
 
 namespace cloudrp {
 namespace {

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "slicer/cloud/write_cloud.h"
-#include "tests/slicer/cloud_test_support.h"
+#include "tests/slicer/cloud/cloud_test_support.h"
 
 namespace cloudrp {
 namespace {

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "slicer/cloud/read_cloud.h"
-#include "tests/slicer/cloud_test_support.h"
+#include "tests/slicer/cloud/cloud_test_support.h"
 
 namespace cloudrp {
 namespace {
