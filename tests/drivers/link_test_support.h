@@ -11,6 +11,7 @@
 
 #include "drivers/link.h"
 #include "drivers/protocol/machine_uri.h"
+#include "drivers/protocol/register_map.h"
 #include "tests/support/sim_harness.h"
 
 namespace cloudrp::drivers::testing {
@@ -55,6 +56,32 @@ void expect_times_out(Op op, const std::string& link, const LinkOptions& o) {
   }
   EXPECT_GE(std::chrono::steady_clock::now() - t0,
             std::chrono::milliseconds(tries * (o.response_timeout_ms - 10)));
+}
+
+// `link` to an RP machine: a read beyond its registers and a write to a read-only one
+// are the device's exception 2 (illegal data address), reported with that code on one
+// line naming the link; the link still answers afterwards.
+inline void expect_illegal_address_exceptions(Link& link) {
+  try {
+    link.read_registers(0x0F00, 16);  // beyond the readable registers
+    ADD_FAILURE() << "a read beyond the registers was answered";
+  } catch (const LinkError& e) {
+    EXPECT_EQ(e.code(), LinkErrc::exception) << e.what();
+    EXPECT_EQ(e.device_code(), 2) << e.what();
+    const std::string m = e.what();
+    EXPECT_NE(m.find(link.describe()), std::string::npos) << m;
+    EXPECT_NE(m.find("device exception 2"), std::string::npos) << m;
+    EXPECT_TRUE(one_line(m)) << m;
+  }
+  const std::uint16_t v[1] = {1};
+  try {
+    link.write_registers(protocol::reg::magic, v);  // identity registers are read-only
+    ADD_FAILURE() << "a write to a read-only register was acknowledged";
+  } catch (const LinkError& e) {
+    EXPECT_EQ(e.code(), LinkErrc::exception) << e.what();
+    EXPECT_EQ(e.device_code(), 2) << e.what();
+  }
+  EXPECT_EQ(link.read_registers(protocol::reg::magic, 1).front(), protocol::kMagic);
 }
 
 }  // namespace cloudrp::drivers::testing

@@ -13,7 +13,6 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <string>
 
@@ -123,31 +122,11 @@ TEST(ModbusLink, ASilentPeerTimesOutAfterEveryRetryEachOnAFreshConnection) {
   EXPECT_EQ(silent.take_pending(), 3);
 }
 
-TEST(ModbusLink, ADeviceExceptionIsReportedWithItsCodeAndNotRetried) {
+TEST(ModbusLink, ADeviceExceptionIsReportedWithItsCode) {
   TempDir dir;
   SimProcess sim(dir.path, "sim-variable", "tcp://127.0.0.1:0");
   auto link = open_uri(sim.address(), options(1000, 3));
-  try {
-    link->read_registers(0xFF00, 16);  // beyond the readable registers
-    FAIL();
-  } catch (const LinkError& e) {
-    EXPECT_EQ(e.code(), LinkErrc::exception) << e.what();
-    EXPECT_EQ(e.device_code(), 2) << e.what();  // illegal data address
-    const std::string m = e.what();
-    EXPECT_NE(m.find(sim.address()), std::string::npos) << m;
-    EXPECT_NE(m.find("device exception 2"), std::string::npos) << m;
-    EXPECT_TRUE(one_line(m)) << m;
-  }
-  const std::array<std::uint16_t, 1> v{1};
-  try {
-    link->write_registers(reg::magic, v);  // identity registers are read-only
-    FAIL();
-  } catch (const LinkError& e) {
-    EXPECT_EQ(e.code(), LinkErrc::exception) << e.what();
-    EXPECT_EQ(e.device_code(), 2) << e.what();
-  }
-  // The link is still good after an exception.
-  EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic);
+  expect_illegal_address_exceptions(*link);
 }
 
 TEST(ModbusLink, CountsBeyondModbusLimitsAreRefusedBeforeSending) {

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
 #include <chrono>
 #include <string>
 
@@ -96,24 +95,7 @@ TEST(SerialLineLink, ARestartedDeviceIsSyncedAgainAndAnswers) {
 TEST(SerialLineLink, ADeviceExceptionIsReportedWithItsCode) {
   Rig rig;
   auto link = open_uri(rig.client(), options(1000, 3));
-  try {
-    link->read_registers(0x0F00, 16);  // beyond the readable registers
-    FAIL();
-  } catch (const LinkError& e) {
-    EXPECT_EQ(e.code(), LinkErrc::exception) << e.what();
-    EXPECT_EQ(e.device_code(), 2) << e.what();  // illegal data address
-    EXPECT_NE(std::string(e.what()).find("device exception 2"), std::string::npos) << e.what();
-    EXPECT_TRUE(one_line(e.what())) << e.what();
-  }
-  const std::array<std::uint16_t, 1> v{1};
-  try {
-    link->write_registers(reg::magic, v);  // identity registers are read-only
-    FAIL();
-  } catch (const LinkError& e) {
-    EXPECT_EQ(e.code(), LinkErrc::exception) << e.what();
-    EXPECT_EQ(e.device_code(), 2) << e.what();
-  }
-  EXPECT_EQ(link->read_registers(reg::magic, 1).front(), protocol::kMagic);  // still good
+  expect_illegal_address_exceptions(*link);
 }
 
 }  // namespace
