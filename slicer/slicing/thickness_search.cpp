@@ -39,9 +39,10 @@ ThicknessSearch::ThicknessSearch(const ZSortedCloud& cloud, std::vector<std::uin
 
 double ThicknessSearch::snap_top(double z_top, bool up) const {
   if (p_.step <= 0) return z_top;
-  // A top within the one same-height tolerance of a grid line is on it (units.h).
-  const double m = (z_top - z_platform_) / p_.step, same = units::kSameHeight_mm / p_.step;
-  const double r = up ? std::ceil(m - same) : std::floor(m + same);
+  // A top on the grid (within the one same-height tolerance, units.h) is its grid line;
+  // any other goes up or down to the next.
+  const double m = (z_top - z_platform_) / p_.step;
+  const double r = units::on_step(z_top, p_.step, z_platform_) ? std::round(m) : up ? std::ceil(m) : std::floor(m);
   return z_platform_ + r * p_.step;
 }
 
