@@ -89,7 +89,7 @@ bool LoopWalk::crosses_rest(const Vec2& a, const Vec2& b, int skip_from, int ski
     const Vec2& c = v_[static_cast<std::size_t>(j)];
     const Vec2& d = v_[static_cast<std::size_t>((j + 1) % n)];
     if (c == a || c == b || d == a || d == b) continue;  // meets [a, b] at its end vertex
-    if (segments_intersect_mm(a, b, c, d)) return true;
+    if (segments_intersect_mm(a, b, c, d)) return true;  // exact, on the nm grid
   }
   return false;
 }

@@ -16,12 +16,12 @@
 //                                  a proper crossing, an end touching the other segment,
 //                                  or a collinear overlap; a degenerate segment (a == b)
 //                                  is a point. Exact.
-// segments_intersect_mm(a, b, c, d)  the same on mm doubles, decided by the sign of a
-//                                  double cross product: NOT exact, a nearly collinear or
-//                                  nearly touching configuration may go either way. The
-//                                  ANSAS loop walk (its only caller) has always decided
-//                                  its self-crossings so; kept bit-for-bit, since rounding
-//                                  to nm first could change a contour.
+// segments_intersect_mm(a, b, c, d)  the same on mm doubles, each rounded to the nearest
+//                                  nm first (to_point): exact on those. The ANSAS loop
+//                                  walk's self-crossing test; it decided them by the sign of
+//                                  a double cross product until stop 19, and its stacks (the
+//                                  five small cases, the random block, the cow) are the same
+//                                  bytes either way. Throws std::range_error past ±1e6 mm.
 // point_segment_distance2(q, a, b, rounding)
 //                                  squared Euclidean distance, mm², from q to [a, b] (to a
 //                                  if a == b): through the closest point a + t (b - a),
@@ -57,17 +57,6 @@ bool in_box(const P& a, const P& b, const P& p) {
          p.y <= std::max(a.y, b.y);
 }
 
-inline bool in_box_mm(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
-  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
-}
-
-// Sign of the cross product (b - a) × (c - a) in doubles: +1 left turn, -1 right, 0.
-inline int orientation_mm(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  const double v = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-  return (v > 0.0) - (v < 0.0);
-}
-
 // The closed-segment test from the four orientations: a strict straddle both ways, or an
 // end point collinear with the other segment and inside its box.
 template <class P, class Orient, class InBox>
@@ -91,7 +80,8 @@ inline bool segments_intersect(const Point2& a, const Point2& b, const Point2& c
 
 inline bool segments_intersect_mm(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                   const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
-  return segment_detail::meet(a, b, c, d, segment_detail::orientation_mm, segment_detail::in_box_mm);
+  auto nm = [](const Eigen::Vector2d& v) { return to_point(v.x(), v.y()); };
+  return segments_intersect(nm(a), nm(b), nm(c), nm(d));
 }
 
 enum class DistanceRounding {

@@ -99,8 +99,8 @@ TEST(PointOnSegment, ExactCases) {
   EXPECT_FALSE(point_on_segment(a, b, {to_coord(123.0) + 1, to_coord(369.0)}));
 }
 
-// With integer coordinates below 2^20 every double product is exact, so the mm version
-// must answer as the exact one does, collinear and touching cases included.
+// The mm version rounds to the nm grid and decides there: on whole-mm coordinates it
+// answers as the exact test does, collinear and touching cases included.
 TEST(SegmentsIntersectMm, AgreesWithTheExactTestWhereDoublesAreExact) {
   Rng rng{5};
   for (int i = 0; i < 200000; ++i) {
