@@ -137,7 +137,7 @@ int run_slice(const SliceOptions& o) {
     std::vector<Eigen::Vector2d> marks;  // (z, distance to the part) of every stray
     for (Eigen::Index i = 0; i < r.outlier_points.rows(); ++i)
       marks.emplace_back(r.outlier_points(i, 2), outlier_dist[static_cast<std::size_t>(i)]);
-    write_text(std::filesystem::path(o.plots) / "error.svg", error_per_layer_svg(stack, o.tol, &marks));
+    write_text(std::filesystem::path(o.plots) / "error.svg", error_per_layer_svg(stack, o.tol, &marks, &part));
     write_text(std::filesystem::path(o.plots) / "thickness.svg", thickness_per_layer_svg(stack));
   }
   if (!o.svg.empty()) {

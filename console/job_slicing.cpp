@@ -48,8 +48,10 @@ void ConsoleService::slice(std::shared_ptr<Job> j) {
     j->slice_summary = out.summary;
     j->rec.cli = cli;
     event(*j, "sliced", "server",
-          fmt::format("{} layers, largest error {:.4f} mm (tol {} mm), {:.1f} s", out.summary["layers"].get<std::size_t>(),
-                      out.summary["max_error_mm"].get<double>(), settings["tol"].get<double>(),
+          fmt::format("{} layers, scan -> part {:.4f} mm, part -> scan {:.4f} mm (tol {} mm{}), {:.1f} s",
+                      out.summary["layers"].get<std::size_t>(), out.summary["max_error_mm"].get<double>(),
+                      out.summary["part_error_mm"].get<double>(), settings["tol"].get<double>(),
+                      out.summary["within_tol"].get<bool>() ? "" : ": NOT within it",
                       out.summary["seconds"].get<double>()));
     plan_into(*j);
     if (j->plan)

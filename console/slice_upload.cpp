@@ -1,10 +1,12 @@
 #include "console/slice_upload.h"
 
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <stdexcept>
 
@@ -13,6 +15,7 @@
 #include "slicer/layers/read_cli.h"
 #include "slicer/layers/write_cli.h"
 #include "slicer/report/layer_plots.h"
+#include "slicer/report/stack_measure.h"
 #include "slicer/slicing/parse_build_direction.h"
 #include "slicer/slicing/slice_cloud.h"
 
@@ -75,14 +78,21 @@ SlicedUpload slice_for_machine(const PointCloud& cloud, const nlohmann::json& s,
   out.cli = write_cli_to_string(r.stack, {});
   LayerStack stack = read_cli_from_memory(
       std::span(reinterpret_cast<const std::uint8_t*>(out.cli.data()), out.cli.size()), "sliced.cli");
-  const ShapeError err = measure_shape_error(stack, r.build_points, p.tol);
+  // Both halves, measured as `cloudrp slice` and `check` measure them (stack_measure.h).
+  std::shared_ptr<const ScanSurface> own;
+  if (!r.scan) own = std::make_shared<const ScanSurface>(r.build_points, judge_scan_params(p.tol));
+  const StackMeasure m = measure_stack(stack, r.build_points, r.outlier_points, r.scan ? *r.scan : *own, p.tol);
+  const ShapeError& err = m.err;
   store_shape_error(stack, err);
-  out.error_svg = error_per_layer_svg(stack, p.tol);
+  out.error_svg = error_per_layer_svg(stack, p.tol, nullptr, &m.part);
   out.thickness_svg = thickness_per_layer_svg(stack);
   out.summary = {{"layers", stack.size()},
                  {"height_mm", stack.height()},
                  {"max_error_mm", err.max_3d},
                  {"points_over_tol", err.over_tol},
+                 {"part_error_mm", m.part.total.worst},
+                 {"part_over_fraction", m.part.total.area > 0 ? m.part.total.area_over / m.part.total.area : 0.0},
+                 {"within_tol", err.over_tol == 0 && m.part.total.worst <= p.tol},
                  {"points", cloud.size()},
                  {"points_kept", r.build_points.rows()},
                  {"outliers", r.outlier_points.rows()},

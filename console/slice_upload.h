@@ -9,8 +9,10 @@
 // (machine/slice_limits.h), then slicer/slicing/slice_cloud.h with the progress callback;
 // the stack is passed through the CLI writer and reader (as `cloudrp slice` writes it) and
 // measured on that, so the figures are the file's. Output: the CLI file's bytes, the
-// error and thickness charts (SVG) and a summary {layers, height_mm, max_error_mm,
-// points, points_kept, outliers, seconds}. Throws what the slicer throws.
+// error and thickness charts (SVG) and a summary {layers, height_mm, max_error_mm (scan
+// → part), points_over_tol, part_error_mm (part → scan), part_over_fraction (of the
+// part's surface), within_tol (both halves), points, points_kept, outliers, min_layer_mm,
+// seconds}. Throws what the slicer throws.
 #pragma once
 
 #include <functional>

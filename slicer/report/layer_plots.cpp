@@ -7,10 +7,13 @@
 namespace cloudrp {
 
 std::string error_per_layer_svg(const LayerStack& s, double epsilon_mm,
-                                const std::vector<Eigen::Vector2d>* outliers) {
+                                const std::vector<Eigen::Vector2d>* outliers, const PartSurfaceError* part) {
   std::vector<PlotSeries> series = {
       slab_steps(s, "3D error (cloud to layered solid)", [&](std::size_t i) { return s.layers[i].err_3d; }),
       slab_steps(s, "2D error (slab to its contours)", [&](std::size_t i) { return s.layers[i].err_2d; })};
+  if (part && part->layers.size() == s.size())
+    series.push_back(slab_steps(s, "part -> scan (layer's surface to the scan)",
+                                [&](std::size_t i) { return part->layers[i].all().worst; }));
   char label[64];
   std::snprintf(label, sizeof label, "epsilon = %g mm", epsilon_mm);
   PlotOptions o = z_plot_options("Error per layer", "error (mm)");
@@ -19,6 +22,9 @@ std::string error_per_layer_svg(const LayerStack& s, double epsilon_mm,
     for (const Layer& l : s.layers)
       for (double e : {l.err_3d, l.err_2d})
         if (std::isfinite(e)) top = std::max(top, 1.2 * e);
+    if (part)
+      for (const LayerSurfaceError& l : part->layers)
+        if (std::isfinite(l.all().worst)) top = std::max(top, 1.2 * l.all().worst);
     PlotSeries dots;
     char name[128];
     std::snprintf(name, sizeof name, "left out as outliers: distance to the part (beyond %.2g mm: at the top)", top);

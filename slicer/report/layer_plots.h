@@ -1,6 +1,7 @@
 // layer_plots.h — the report's two per-layer charts of a LayerStack (svg_plot.h):
-//   error per layer against z: err_3d and err_2d as steps over each layer's slab
-//     [z_bottom, z_top], with the tolerance epsilon as a dashed reference line;
+//   error per layer against z: err_3d and err_2d (and, given the part → scan measure,
+//     each layer's worst part → scan) as steps over each layer's slab [z_bottom, z_top],
+//     with the tolerance epsilon as a dashed reference line;
 //   thickness per layer against z: each layer's thickness as a step over its slab.
 // Layers whose error is unknown (NaN) leave a gap. Units: mm on both axes.
 // With `outliers` (the points left out as strays: x = z, y = their 3D distance to the
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "core/layer_stack.h"
+#include "slicer/error/part_surface_error.h"
 #include "slicer/report/svg_plot.h"
 
 namespace cloudrp {
@@ -48,8 +50,12 @@ inline PlotOptions z_plot_options(std::string title, std::string y_label) {
 
 inline constexpr const char* kOutlierColor = "#d6249f";  // strays, in every drawing
 
+// part (optional): the part → scan measure of the same stack (part_surface_error.h),
+// drawn as the third series, each layer's worst (its walls and caps) against z: both
+// halves of the tolerance on one chart.
 std::string error_per_layer_svg(const LayerStack& stack, double epsilon_mm,
-                                const std::vector<Eigen::Vector2d>* outliers = nullptr);
+                                const std::vector<Eigen::Vector2d>* outliers = nullptr,
+                                const PartSurfaceError* part = nullptr);
 std::string thickness_per_layer_svg(const LayerStack& stack);
 
 }  // namespace cloudrp

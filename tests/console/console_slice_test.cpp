@@ -28,6 +28,9 @@ TEST(ConsoleSlice, TheSphereIsSlicedInTheBackgroundPlannedAndBuilt) {
   EXPECT_LE(j["layers"].get<int>(), 16);
   EXPECT_GE(j["layers"].get<int>(), 8);
   EXPECT_LE(j["slice"]["max_error_mm"].get<double>(), 0.08 + 1e-9) << j["slice"];
+  // Both halves, as `cloudrp slice` reports them.
+  EXPECT_LE(j["slice"]["part_error_mm"].get<double>(), 0.08 + 1e-9) << j["slice"];
+  EXPECT_TRUE(j["slice"]["within_tol"].get<bool>()) << j["slice"];
   EXPECT_EQ(j["slice_progress"], 1.0);
   EXPECT_TRUE(j["plan"]["fits"].get<bool>());
   bool sliced = false;

@@ -129,6 +129,14 @@ TEST(LayerPlots, ThicknessAndErrorPerLayerAgainstZ) {
   const std::string er = error_per_layer_svg(s, 0.05);
   EXPECT_NE(er.find(">epsilon = 0.05 mm</text>"), std::string::npos);
   EXPECT_EQ(count(er, "class=\"series\""), 2u);
+  // With the part -> scan measure: its per-layer worst is the third series, both halves
+  // of the tolerance on one chart.
+  PartSurfaceError part;
+  part.layers.resize(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) part.layers[k].walls.worst = 0.01 * static_cast<double>(k + 1);
+  const std::string both = error_per_layer_svg(s, 0.05, nullptr, &part);
+  EXPECT_EQ(count(both, "class=\"series\""), 3u);
+  EXPECT_NE(both.find(">part -&gt; scan (layer's surface to the scan)</text>"), std::string::npos);
 }
 
 }  // namespace
