@@ -478,7 +478,7 @@ bool ScanSurface::level_data_at(const Eigen::Vector3d& q, double dz) const {
   tree_.knn(q.data(), 1, &i, &d2);
   if (!(std::fabs(points_(static_cast<Eigen::Index>(i), 2) - q.z()) <= dz)) return false;
   const Plane& pl = plane(i);
-  return pl.planar && std::fabs(pl.normal.z()) >= std::cos(p_.face_angle);
+  return pl.planar && std::fabs(pl.normal.z()) >= std::cos(p_.bottom_tilt);
 }
 
 double ScanSurface::distance(const Eigen::Vector3d& q) const { return sample(q).distance; }

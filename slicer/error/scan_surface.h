@@ -107,6 +107,10 @@ struct ScanSurfaceParams {
   double mesh_max_turn = 0.5235987755982988;  // rad (30°): a triangle this far off a vertex's face is left out
   double face_angle = 0.17453292519943295;  // rad (10°): planes of one face of an edge differ by less
   double edge_angle = 0.8726646259971648;   // rad (50°): faces this far apart make a sharp edge
+  // rad (30°): a scanned bottom tilts at most this far from level where the platform
+  // meets it (a ball's underside, 16° at the thesis sphere's first layer's rim); a wall
+  // steeper than this at the platform is the side of a part whose bottom was not seen.
+  double bottom_tilt = 0.5235987755982988;
   // A distance at or under this (mm) may be an upper bound: where a plane that is not
   // clean, the nearest point or the triangulation measures at or under it, the models
   // that could only lower it are not asked. A judge that asks "within ε?" sets ε/2 (its
@@ -155,8 +159,8 @@ class ScanSurface {
   ScanSample sample(const Eigen::Vector3d& q) const;
   // The cloud point nearest to q (the cloud must not be empty).
   Eigen::Vector3d nearest(const Eigen::Vector3d& q) const;
-  // Whether the scan holds a level face at q: the cloud point nearest to q lies within
-  // dz of q's height and its plane is planar and within face_angle of level. The
+  // Whether the scan holds a bottom face at q: the cloud point nearest to q lies within
+  // dz of q's height and its plane is planar and within bottom_tilt of level. The
   // platform face is judged only where this holds: a part scanned standing on a table
   // has its bottom never seen, and where the bottom was scanned it is level data there.
   bool level_data_at(const Eigen::Vector3d& q, double dz) const;
