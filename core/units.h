@@ -25,7 +25,6 @@ inline constexpr double kSameHeight_mm = 1e-6;  // 1 nm
 inline std::int64_t mm_to_nm(double mm) { return std::llround(mm * kNmPerMm); }
 inline double nm_to_mm(double nm) { return nm / kNmPerMm; }
 inline std::int64_t mm_to_um(double mm) { return std::llround(mm * kUmPerMm); }
-inline double um_to_mm(double um) { return um / kUmPerMm; }
 
 // Whether two heights (mm) are one (within kSameHeight_mm).
 inline bool same_height(double a_mm, double b_mm) { return std::fabs(a_mm - b_mm) <= kSameHeight_mm; }

@@ -9,7 +9,7 @@ namespace cloudrp::machine {
 bool drop_platform_layer(LayerStack& job) {
   if (job.empty()) return false;
   const Layer& first = job.layers.front();
-  if (std::fabs(job.thickness(0)) > units::kSameHeight_mm || !first.contours.empty() ||
+  if (!units::same_height(job.z_bottom(0), first.z_top) || !first.contours.empty() ||
       !first.open_polylines.empty() || !first.hatches.empty())
     return false;
   job.z_platform = first.z_top;

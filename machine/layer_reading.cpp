@@ -56,7 +56,7 @@ LayerReading apply_layer_reading(LayerStack& job) {
     r.platform_layer_dropped = true;
     return r;
   }
-  if (job.size() < 2 || std::fabs(job.thickness(0)) > kTol_mm || !has_geometry(job.layers[0]))
+  if (job.size() < 2 || !units::same_height(job.z_bottom(0), job.layers[0].z_top) || !has_geometry(job.layers[0]))
     return r;
   for (std::size_t i = 1; i < job.size(); ++i)
     if (!(job.layers[i].z_top > job.layers[i - 1].z_top + kTol_mm)) return r;  // out of order

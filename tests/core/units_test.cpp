@@ -15,7 +15,6 @@ TEST(Units, MillimetresToNanometresRoundToTheNearest) {
   EXPECT_EQ(mm_to_nm(0.1 + 0.2), 300000);  // 0.30000000000000004 mm
   EXPECT_DOUBLE_EQ(nm_to_mm(1234567.0), 1.234567);
   EXPECT_EQ(mm_to_um(0.0205), 21);
-  EXPECT_DOUBLE_EQ(um_to_mm(20.0), 0.02);
 }
 
 TEST(Units, TwoHeightsWithinANanometreAreOne) {
