@@ -43,6 +43,7 @@ nlohmann::json slice_report_json(const SliceReportInput& in) {
                   {"outliers", r.times.outliers_s},
                   {"frame", r.times.frame_s},
                   {"sort_and_slope", r.times.sort_s},
+                  {"scan_surface", r.times.scan_s},
                   {"layers", r.times.layers_s},
                   {"measure", in.times.measure_s},
                   {"write", in.times.write_s},

@@ -126,10 +126,12 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   // leave the area of a scan sampled about as sparsely as ε full of holes.
   tp.contour.cap_close_cells = std::max(1, static_cast<int>(std::ceil(2.7 * res.spacing / tp.contour.cap_cell)));
   // Part → scan: every candidate's own surface is judged against the scanned surface.
+  t0 = std::chrono::steady_clock::now();
   res.scan = std::make_shared<const ScanSurface>(res.build_points, judge_scan_params(params.tol));
   const ScanSurface& scan = *res.scan;
   // The judge touches nearly every point's plane: fitted all at once, in spatial order.
   scan.fit_all();
+  res.times.scan_s = seconds_since(t0);
   tp.scan = &scan;
   tp.slope_shift = shift;
   tp.level = level;
