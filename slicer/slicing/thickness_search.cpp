@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -306,6 +307,7 @@ std::pair<double, bool> ThicknessSearch::candidate_top(double t) const {
 }
 
 ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool was_reading) const {
+  const auto t_start = std::chrono::steady_clock::now();
   Candidate c;
   const auto [zt, top] = candidate_top(t);
   c.top = top;
@@ -690,9 +692,10 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   if (trace_) {
     const SurfacePatchError pe = c.part.all();
     std::string line = fmt::format(
-        "  try zb={:.4f} t={:.4f} top={:d} pts={} flat={} walls={} in={} out={} -> {}", z_, c.t,
+        "  try zb={:.4f} t={:.4f} top={:d} pts={} flat={} walls={} in={} out={} ({:.0f} ms) -> {}", z_, c.t,
         c.top, slab.points, slab.flat.size(), walls.size(), caps.inside.size(),
-        caps.outside.size(), c.ok ? "holds" : "fails");
+        caps.outside.size(), 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(),
+        c.ok ? "holds" : "fails");
     if (pe.samples > 0)
       line += fmt::format(" part {:.4f} at ({:.3f} {:.3f} {:.3f})", pe.worst, pe.where.x(), pe.where.y(),
                           pe.where.z());
