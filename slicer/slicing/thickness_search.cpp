@@ -306,9 +306,16 @@ std::pair<double, bool> ThicknessSearch::candidate_top(double t) const {
   return {zt, top};
 }
 
-ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool was_reading) const {
+ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool was_reading,
+                                                     const std::atomic<bool>* cancel) const {
   const auto t_start = std::chrono::steady_clock::now();
   Candidate c;
+  // Asked between stages: a candidate whose answer is no longer wanted stops there.
+  auto cancelled = [&] {
+    if (cancel == nullptr || !cancel->load(std::memory_order_relaxed)) return false;
+    c.cancelled = true;
+    return true;
+  };
   const auto [zt, top] = candidate_top(t);
   c.top = top;
   c.z_top = zt;
@@ -378,6 +385,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     for (const Attempt a : {Attempt{1, 1}, Attempt{2, 1}, Attempt{4, 1}, Attempt{4, 2}, Attempt{4, 4},
                             Attempt{1, 1, true}, Attempt{4, 1, true}}) {
       if (a.level && !has_level) break;
+      if (cancelled()) return;
       const double widen = std::max(0.0, 0.5 * (a.window * w0 - c.t));
       hp_io.reach_below = std::min(widen, z_ - z_platform_);
       hp_io.reach_above = c.top ? 0.0 : widen;
@@ -417,6 +425,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     hp_io.reach_above = r.above;
   };
   read_walls(p_.contour.method, slab, walls, c.wall_fallback, hp);
+  if (cancelled()) return c;
   c.points = slab.points;
   // The layer's region from its walls: the caps' demands, touching pieces parted,
   // enclosed gaps filled, slivers dropped.
@@ -481,6 +490,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   }
   CapDemands caps;
   c.contours = shadow_first ? shadow : region_from_walls(walls, &caps);
+  if (cancelled()) return c;
   // A slab that holds points holds material: a layer left empty between two others
   // would leave a gap in the solid (a floating tip above it) even where every point is
   // near some cap. Only the top layer may end up empty (slice_cloud drops it).
@@ -593,7 +603,9 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
       }
     }
   };
+  if (cancelled()) return c;
   apply_moves();
+  if (cancelled()) return c;
   if (trace_ && shadow_first)
     std::fprintf(stderr, "    shadow first t=%.4f loops=%zu -> %s, misses %.4f\n", c.t, c.contours.size(),
                  c.ok ? "holds" : "fails", miss);
@@ -642,6 +654,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // reading costs raster passes over the slab's extent, too much for every candidate.
   // It gets the same moves; kept only if it holds, else the first reading stands with
   // its figures.
+  if (cancelled()) return c;
   if (!c.ok && p_.scan && p_.band_walls && slab.fit.size() >= 8 && miss <= 1.5 * p_.tol &&
       c.t <= 1.5 * p_.min_layer) {
     const std::array<double, 4> window{z_, zt, hp.reach_below, hp.reach_above};
@@ -674,6 +687,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   // not from the slab ANSAS's attempts chose (a torus's tube bottom, all flat points in
   // a 0.04 mm slab: ANSAS's walk holds its 15 wall points in one loop, where WAS closes
   // none; WAS reads the annulus from a taller window).
+  if (cancelled()) return c;
   if (!c.ok && was_reading && !c.wall_fallback) {
     HalfSlabs was_slab;
     Paths was_walls;
@@ -762,17 +776,30 @@ class ThicknessSearch::Sizing {
     }
     return it->second;
   }
-  std::pair<Candidate, Candidate> two(double ta, double tb) {
+  // The two, judged side by side. `decides(a)`: a's answer alone settles what the caller
+  // does (b's is then not looked at): b stops at its next stage and is not kept, so a
+  // top asked for again is judged again, the same way (the caller never asks again for a
+  // top past the bracket a settles). The answer does not depend on when b stops.
+  template <class Decides>
+  std::pair<Candidate, Candidate> two(double ta, double tb, Decides decides) {
     if (known(ta) != judged_.end() || known(tb) != judged_.end() ||
         s_.candidate_top(ta).first == s_.candidate_top(tb).first)
       return {one(ta), one(tb)};
     evals_ += 2;
     std::pair<Candidate, Candidate> r;
-    tbb::parallel_invoke([&] { r.first = s_.evaluate(ta, strict_, was_reading_); },
-                         [&] { r.second = s_.evaluate(tb, strict_, was_reading_); });
+    std::atomic<bool> stop_b{false};
+    tbb::parallel_invoke(
+        [&] {
+          r.first = s_.evaluate(ta, strict_, was_reading_);
+          if (decides(r.first)) stop_b.store(true, std::memory_order_relaxed);
+        },
+        [&] { r.second = s_.evaluate(tb, strict_, was_reading_, &stop_b); });
     judged_.emplace(r.first.z_top, r.first);
-    judged_.emplace(r.second.z_top, r.second);
+    if (!r.second.cancelled) judged_.emplace(r.second.z_top, r.second);
     return r;
+  }
+  std::pair<Candidate, Candidate> two(double ta, double tb) {
+    return two(ta, tb, [](const Candidate&) { return false; });
   }
   const std::map<double, Candidate>& judged() const { return judged_; }
   std::size_t evaluations() const { return evals_; }
@@ -794,11 +821,11 @@ ThicknessSearch::Bracket ThicknessSearch::start_bracket(Sizing& sizing, double t
   // A sparse scan's far thickness (rough_thickness) first, beside the start: where it
   // holds, it is grown from.
   if (t_far > t_first * (1.0 + p_.precision)) {
-    auto [far, first] = sizing.two(t_far, t_first);
+    auto [far, first] = sizing.two(t_far, t_first, [](const Candidate& a) { return a.ok; });
     if (far.ok) lo = std::move(far);
   }
   if (!lo.ok && t_first > t_rough * (1.0 + p_.precision)) {
-    auto [first, rough] = sizing.two(t_first, t_rough);
+    auto [first, rough] = sizing.two(t_first, t_rough, [](const Candidate& a) { return a.ok; });
     if (first.ok) {
       lo = std::move(first);
     } else {
@@ -819,7 +846,8 @@ ThicknessSearch::Bracket ThicknessSearch::start_bracket(Sizing& sizing, double t
   // search's time on the cow.)
   const double reach = std::min(t_cap, std::max(4.0 * t_rough, 4.0 * p_.tol));
   const bool try_top = remaining <= std::min(p_.max_layer, reach);
-  auto [thin, whole] = sizing.two(p_.min_layer, try_top ? remaining : p_.min_layer);
+  auto [thin, whole] =
+      sizing.two(p_.min_layer, try_top ? remaining : p_.min_layer, [](const Candidate& a) { return a.ok; });
   if (thin.ok || !try_top || !whole.ok || !whole.top) {
     lo = std::move(thin);
   } else {
@@ -865,7 +893,7 @@ void ThicknessSearch::grow(Sizing& sizing, Bracket& br, double t_max) const {
     const double ta = next(lo.t, near_start ? 1.15 : p_.grow);
     const double tb = near_start ? next(lo.t, 1.4) : next(ta, p_.grow);
     near_start = false;
-    auto [a, b] = sizing.two(ta, tb);
+    auto [a, b] = sizing.two(ta, tb, [](const Candidate& x) { return !x.ok; });
     if (!a.ok) {
       br.hi = a.t;
       return;
@@ -888,7 +916,7 @@ void ThicknessSearch::narrow(Sizing& sizing, Bracket& br) const {
   const double resolution = std::max(p_.step, 1e-4);
   while (br.hi - br.lo.t > std::max(resolution, p_.precision * br.lo.t)) {
     const double w = br.hi - br.lo.t;
-    auto [a, b] = sizing.two(br.lo.t + w / 3.0, br.lo.t + 2.0 * w / 3.0);
+    auto [a, b] = sizing.two(br.lo.t + w / 3.0, br.lo.t + 2.0 * w / 3.0, [](const Candidate& x) { return !x.ok; });
     if (a.t <= br.lo.t + 1e-12 || b.t >= br.hi - 1e-12) return;
     if (!a.ok) {
       br.hi = a.t;

@@ -51,6 +51,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -135,6 +136,7 @@ class ThicknessSearch {
   struct Candidate {
     double t = 0, z_top = 0;
     bool top = false, ok = false;
+    bool cancelled = false;      // stopped before its judgement ended (evaluate's cancel): no answer
     bool wall_fallback = false;  // ANSAS closed no loop, or failed where WAS held: WAS's walls
     Paths contours;
     std::size_t points = 0;
@@ -155,7 +157,9 @@ class ThicknessSearch {
   double rough_thickness(double t_max, double* t_far = nullptr) const;
   // Judge a candidate thickness for the layer on z_: const, so several run at once.
   // was_reading (ANSAS): where ANSAS's loops fail, read WAS's loops too, as WAS reads them (its own windows).
-  Candidate evaluate(double t, bool strict, bool was_reading) const;
+  // cancel (may be null): when it turns true, the judgement stops at its next stage and
+  // the candidate comes back `cancelled`, its figures incomplete.
+  Candidate evaluate(double t, bool strict, bool was_reading, const std::atomic<bool>* cancel = nullptr) const;
   // How far a candidate misses, measured whole (not to its first failure): the worst of
   // its own surface to the scan and of its slab's points and those left to it from below
   // to the solid, mm; +inf for an empty layer below the top. Past `bound` it stops: then
