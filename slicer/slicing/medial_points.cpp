@@ -2,6 +2,8 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <atomic>
@@ -9,6 +11,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "slicer/geometry/point_grid.h"
 
@@ -56,6 +59,17 @@ bool near_top(const ZSortedCloud& c, std::size_t i, double zt, const HalfSlabPar
   return p.top_is_cap && c.z(i) <= zt && zt - c.z(i) <= p.cap_tol;
 }
 
+// How many of the points in r are flat.
+std::size_t count_flat(std::span<const std::uint8_t> flat, IndexRange r) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(r.begin, r.end, 1 << 16), std::size_t{0},
+      [&](const tbb::blocked_range<std::size_t>& b, std::size_t n) {
+        for (std::size_t i = b.begin(); i < b.end(); ++i) n += flat[i] ? 1 : 0;
+        return n;
+      },
+      [](std::size_t a, std::size_t b) { return a + b; });
+}
+
 // Split the slab into halves; flat points go to the cap lists (near a cap plane) or are
 // counted as flat inside; the rest are wall points.
 Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
@@ -67,40 +81,54 @@ Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
   h.lo = {all.begin, cloud.range(zb - prm.reach_below, zm).end};
   h.hi = {h.lo.end, all.end};
   h.slab = cloud.range(zb, zt, closed_top);
-  auto place = [&](std::size_t i, std::vector<Eigen::Vector2d>& pts, std::vector<std::size_t>& idx) {
+  // Each half on its own thread (a thick slab of a large cloud is hundreds of thousands
+  // of points, and this was the search's largest serial step), in index order; the
+  // flat points of the lower half come first, as the lower half's indices do.
+  struct Half {
+    std::vector<Eigen::Vector2d> pts;
+    std::vector<std::size_t> idx, flat;
+    std::size_t flat_inside = 0;
+  };
+  auto place = [&](std::size_t i, Half& out) {
     const bool in_slab = i >= h.slab.begin && i < h.slab.end;
     if (!prm.flat.empty() && prm.flat[i]) {
       if (!in_slab) return;  // a neighbour slab's flat point: none of this layer's business
-      h.flat.push_back(i);
-      if (cloud.z(i) - zb > prm.cap_tol && zt - cloud.z(i) > prm.cap_tol) ++h.flat_inside;
+      out.flat.push_back(i);
+      if (cloud.z(i) - zb > prm.cap_tol && zt - cloud.z(i) > prm.cap_tol) ++out.flat_inside;
       return;
     }
     if (prm.slope_shift.empty()) {
-      pts.push_back(cloud.xy(i));
+      out.pts.push_back(cloud.xy(i));
     } else {
       Eigen::Vector2d move = (zm - cloud.z(i)) * prm.slope_shift[i].cast<double>();
       const double len = move.norm();
       if (prm.max_move > 0 && len > prm.max_move) move *= prm.max_move / len;
-      pts.push_back(cloud.xy(i) + move);
+      out.pts.push_back(cloud.xy(i) + move);
     }
-    idx.push_back(i);
+    out.idx.push_back(i);
   };
   // Dense slabs: the walls are traced from every k-th point (in height order, so both
   // halves and every part of the slab keep their share); flat points are all kept.
-  std::size_t walls = all.size();
-  if (!prm.flat.empty()) {
-    walls = 0;
-    for (std::size_t i = all.begin; i < all.end; ++i) walls += prm.flat[i] ? 0 : 1;
-  }
   // (Counted without the flat points, which are all kept: a slab over a large flat face
   // would otherwise keep a few of its wall points.)
+  std::size_t walls = all.size();
+  if (!prm.flat.empty() && prm.max_wall_points > 0) walls = all.size() - count_flat(prm.flat, all);
   const std::size_t k = prm.max_wall_points > 0 && walls > prm.max_wall_points
                             ? (walls + prm.max_wall_points - 1) / prm.max_wall_points
                             : 1;
-  for (std::size_t i = h.lo.begin; i < h.lo.end; ++i)
-    if ((i - all.begin) % k == 0 || (!prm.flat.empty() && prm.flat[i])) place(i, h.P, h.iP);
-  for (std::size_t i = h.hi.begin; i < h.hi.end; ++i)
-    if ((i - all.begin) % k == 0 || (!prm.flat.empty() && prm.flat[i])) place(i, h.Q, h.iQ);
+  auto fill = [&](IndexRange r, Half& out) {
+    for (std::size_t i = r.begin; i < r.end; ++i)
+      if ((i - all.begin) % k == 0 || (!prm.flat.empty() && prm.flat[i])) place(i, out);
+  };
+  Half lo, hi;
+  tbb::parallel_invoke([&] { fill(h.lo, lo); }, [&] { fill(h.hi, hi); });
+  h.P = std::move(lo.pts);
+  h.iP = std::move(lo.idx);
+  h.Q = std::move(hi.pts);
+  h.iQ = std::move(hi.idx);
+  h.flat = std::move(lo.flat);
+  h.flat.insert(h.flat.end(), hi.flat.begin(), hi.flat.end());
+  h.flat_inside = lo.flat_inside + hi.flat_inside;
   return h;
 }
 
@@ -161,11 +189,25 @@ HalfSlabs analyse_half_slabs(const ZSortedCloud& cloud, double zb, double zt, bo
 
 bool half_slab_bands_hold(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
                           const HalfSlabParams& prm, double orphan_fraction) {
-  Halves h = split(cloud, zb, zt, closed_top, prm);
   // A near-horizontal surface inside the slab. (Not one point in 500: on a sparse scan a
   // wall point's normal, fitted from the few points around it, comes out vertical by
-  // chance now and then; a surface is many points.)
-  if (h.flat_inside > std::max<std::size_t>(4, h.slab.size() / 500)) return false;
+  // chance now and then; a surface is many points.) Counted first: a slab that fails
+  // here (most thick slabs of a large part) needs no halves.
+  const IndexRange slab = cloud.range(zb, zt, closed_top);
+  const std::size_t most_inside = std::max<std::size_t>(4, slab.size() / 500);
+  if (!prm.flat.empty()) {
+    const std::size_t inside = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(slab.begin, slab.end, 1 << 15), std::size_t{0},
+        [&](const tbb::blocked_range<std::size_t>& b, std::size_t n) {
+          for (std::size_t i = b.begin(); i < b.end(); ++i)  // (split's test, exactly)
+            n += prm.flat[i] && cloud.z(i) - zb > prm.cap_tol && zt - cloud.z(i) > prm.cap_tol ? 1 : 0;
+          return n;
+        },
+        [](std::size_t a, std::size_t b) { return a + b; });
+    if (inside > most_inside) return false;
+  }
+  Halves h = split(cloud, zb, zt, closed_top, prm);
+  if (h.flat_inside > most_inside) return false;
   if (h.P.empty() && h.Q.empty()) return true;
   if (h.P.empty() || h.Q.empty()) return false;
   const PointGrid gP(h.P, 0.5 * prm.band_tol), gQ(h.Q, 0.5 * prm.band_tol);
