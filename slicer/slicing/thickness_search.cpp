@@ -551,6 +551,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     };
     Judgement first;
     if (!c.ok) first = Judgement{c.part, c.pending, direction, miss, failed_at};
+    if (cancelled()) return;
     if (!c.ok && p_.scan && !c.contours.empty() && miss <= 1.5 * p_.tol) {
       WallCentringParams wp;
       wp.max_move = 0.5 * p_.tol;
@@ -583,6 +584,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
       const double sign = direction;
       const Paths unmoved = c.contours;
       for (const double f : {0.25, 0.5}) {
+        if (cancelled()) return;
         Paths moved = offset_region(unmoved, sign * f * p_.tol);
         if (p_.sliver_width > 0) moved = drop_slivers(moved, p_.sliver_width);
         auto moved_region = std::make_unique<RegionIndex>(moved);
