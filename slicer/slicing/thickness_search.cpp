@@ -375,9 +375,10 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
       Paths walls;
       bool fallback = false;
       double below = 0.0, above = 0.0;  // the window the walls came from (the band reading's key)
+      std::span<const std::uint8_t> mask;  // and the mask it was read with (flat or level)
     };
     auto keep = [&](const LayerContours& lc) {
-      return Reading{slab_out, walls_out, lc.fallback, hp_io.reach_below, hp_io.reach_above};
+      return Reading{slab_out, walls_out, lc.fallback, hp_io.reach_below, hp_io.reach_above, hp_io.flat};
     };
     double best_cover = -1.0;
     std::size_t broken_count = std::numeric_limits<std::size_t>::max();
@@ -423,6 +424,7 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
     fallback_out = r.fallback;
     hp_io.reach_below = r.below;
     hp_io.reach_above = r.above;
+    hp_io.flat = r.mask;
   };
   read_walls(p_.contour.method, slab, walls, c.wall_fallback, hp);
   if (cancelled()) return c;
@@ -659,7 +661,11 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
   if (cancelled()) return c;
   if (!c.ok && p_.scan && p_.band_walls && slab.fit.size() >= 8 && miss <= 1.5 * p_.tol &&
       c.t <= 1.5 * p_.min_layer) {
-    const std::array<double, 4> window{z_, zt, hp.reach_below, hp.reach_above};
+    // (The mask is part of the key: the level mask's slab over the same window is another
+    // slab. Without it the first candidate to ask decided the answer for both, which made
+    // the stack depend on the threads' timing once a candidate could be cancelled.)
+    const double level_mask = !p_.level.empty() && hp.flat.data() == p_.level.data() ? 1.0 : 0.0;
+    const std::array<double, 5> window{z_, zt, hp.reach_below, hp.reach_above, level_mask};
     Paths band;
     bool cached = false;
     {

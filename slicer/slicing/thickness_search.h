@@ -205,10 +205,10 @@ class ThicknessSearch {
   Paths through_holes_;                 // empty_columns(): no material there in any layer
   ColumnExtent columns_;                // lowest and highest point per column (holes)
   bool trace_ = false;                  // CLOUDRP_TRACE_SEARCH: one line per candidate on stderr
-  // The band reading of a slab's walls (band_walls.h), by slab and fit window, mm: a
-  // pure function of them, asked again for the same candidate by the narrowing and the
-  // backtrack. Shared by the two candidates judged side by side.
-  mutable std::map<std::array<double, 4>, Paths> band_cache_;
+  // The band reading of a slab's walls (band_walls.h), by slab, fit window (mm) and mask
+  // (1: the level mask): a pure function of them, asked again for the same candidate by
+  // the narrowing and the backtrack. Shared by the two candidates judged side by side.
+  mutable std::map<std::array<double, 5>, Paths> band_cache_;
   mutable std::mutex band_mutex_;
   // The cap samples of the layer being sized (its candidates share the bottom plane);
   // emptied when the next layer is sized.
