@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <utility>
@@ -44,6 +45,26 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// The boundary test's pre-test (fit()): the circle in 24 sectors of 15°, counter-clockwise
+// from +x. sector_of(x, y) is the sector of the direction (x, y) — up to rounding, that
+// of atan2(y, x) — by comparisons alone (tan of 15°, 30°, ..., 75° within a quadrant).
+constexpr double kSector = std::numbers::pi / 12.0;
+int sector_of(double x, double y) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  const int c = (ay > 0.2679491924311227 * ax) + (ay > 0.5773502691896257 * ax) + (ay > ax) +
+                (ay > 1.7320508075688772 * ax) + (ay > 3.7320508075688772 * ax);
+  if (y >= 0) return x >= 0 ? c : 11 - c;
+  return x >= 0 ? 23 - c : 12 + c;
+}
+
+// The longest run of empty sectors (clear bits of the 24-bit mask), around the circle.
+int longest_empty_run(std::uint32_t mask) {
+  std::uint64_t e = ~(std::uint64_t{mask} | std::uint64_t{mask} << 24) & 0xffffffffffffULL;
+  int run = 0;
+  for (; e != 0 && run < 24; ++run) e &= e >> 1;
+  return run;
 }
 
 // The rows of `points` in Morton (z-) order of their cells on a 2^21 grid over the
@@ -124,9 +145,9 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
   const std::size_t k = std::min(p_.k, kb);
   Scratch<std::size_t, 64> idx_buf(kb);
-  Scratch<double, 64> d2_buf(kb), angle_buf(kb);
+  Scratch<double, 64> d2_buf(kb), angle_buf(kb), ax_buf(kb), ay_buf(kb);
   std::size_t* idx = idx_buf.data();
-  double *d2 = d2_buf.data(), *angle = angle_buf.data();
+  double *d2 = d2_buf.data(), *angle = angle_buf.data(), *ax = ax_buf.data(), *ay = ay_buf.data();
   const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
   const std::size_t nb = tree_.knn(q.data(), kb, idx, d2);
   const std::size_t n = std::min(k, nb);
@@ -157,15 +178,28 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
   const Eigen::Vector3d u = es.eigenvectors().col(2), v = es.eigenvectors().col(1);
   std::size_t na = 0;
   Eigen::Vector3d cb = Eigen::Vector3d::Zero();
+  std::uint32_t sectors = 0;  // which of the 24 sectors hold a neighbour
+  bool finite = true;
   for (std::size_t j = 0; j < nb; ++j) {
     cb += at(j);
     if (idx[j] == i) continue;
     const Eigen::Vector3d d = at(j) - q;
     if (d.squaredNorm() == 0) continue;
-    angle[na++] = std::atan2(d.dot(v), d.dot(u));
+    const double x = d.dot(u), y = d.dot(v);
+    finite = finite && std::isfinite(x) && std::isfinite(y);
+    sectors |= std::uint32_t{1} << sector_of(x, y);
+    ax[na] = x;
+    ay[na++] = y;
   }
   cb /= static_cast<double>(nb);
-  if (na >= 2) {
+  // Most points are inside the surface, their neighbours all around: where no run of
+  // empty sectors can hide a gap of boundary_gap (a gap spans at most its run and the
+  // two sectors at its ends; the margin is far above the rounding of atan2 and of the
+  // sectors), the gap below would find none, and its atan2s and sort are spared. A
+  // point that is not on the boundary has no opening direction to find (gap is read
+  // only where boundary is set).
+  if (na >= 2 && !(finite && (longest_empty_run(sectors) + 2) * kSector < p_.boundary_gap - 1e-9)) {
+    for (std::size_t j = 0; j < na; ++j) angle[j] = std::atan2(ay[j], ax[j]);
     std::sort(angle, angle + na);
     double gap = angle[0] + 2.0 * std::numbers::pi - angle[na - 1];
     double mid = angle[na - 1] + 0.5 * gap;  // the gap's bisector
