@@ -1,13 +1,14 @@
 #include "slicer/slicing/surface_slope.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <limits>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
+#include <utility>
 
 namespace cloudrp {
 
@@ -59,28 +60,34 @@ std::vector<Eigen::Vector3f> surface_normals(const CloudPoints& pts, double h, s
     key[i] = voxel_key(static_cast<std::int64_t>(p.x() / h), static_cast<std::int64_t>(p.y() / h),
                        static_cast<std::int64_t>(p.z() / h));
   });
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+  // (key, row) pairs are unique: a parallel sort orders them as a sequential one would.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { keyed[i] = {key[i], static_cast<std::uint32_t>(i)}; });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
 
-  // Distinct voxels and their moments (relative to lo, for numerical range).
+  // Distinct voxels and their moments (relative to lo, for numerical range); each voxel
+  // sums its points in row order, whichever thread does it.
   std::vector<std::uint64_t> vkey;
-  std::vector<Moments> vm;
-  std::vector<std::uint32_t> voxel_of(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const std::uint32_t i = order[j];
-    if (vkey.empty() || vkey.back() != key[i]) {
-      vkey.push_back(key[i]);
-      vm.emplace_back();
+  std::vector<std::size_t> vstart;
+  for (std::size_t j = 0; j < n; ++j)
+    if (vkey.empty() || vkey.back() != keyed[j].first) {
+      vkey.push_back(keyed[j].first);
+      vstart.push_back(j);
     }
-    const Eigen::Vector3d p = pts.row(i).transpose() - lo;
-    Moments& m = vm.back();
-    m.n += 1;
-    m.s += p;
-    m.ss += p * p.transpose();
-    voxel_of[i] = static_cast<std::uint32_t>(vkey.size() - 1);
-  }
+  vstart.push_back(n);
+  std::vector<Moments> vm(vkey.size());
+  std::vector<std::uint32_t> voxel_of(n);
+  tbb::parallel_for(std::size_t{0}, vkey.size(), [&](std::size_t v) {
+    Moments& m = vm[v];
+    for (std::size_t j = vstart[v]; j < vstart[v + 1]; ++j) {
+      const std::uint32_t i = keyed[j].second;
+      const Eigen::Vector3d p = pts.row(i).transpose() - lo;
+      m.n += 1;
+      m.s += p;
+      m.ss += p * p.transpose();
+      voxel_of[i] = static_cast<std::uint32_t>(v);
+    }
+  });
 
   // Per voxel: the normal of its 3×3×3 block.
   std::vector<Eigen::Vector3f> vnz(vkey.size(), Eigen::Vector3f::Zero());
