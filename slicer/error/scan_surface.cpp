@@ -67,36 +67,62 @@ int longest_empty_run(std::uint32_t mask) {
   return run;
 }
 
-// The rows of `points` in Morton (z-) order of their cells on a 2^21 grid over the
-// bounding box; ties by row, so the order is a function of the input.
+// 21 bits -> every third of 63, and back.
+std::uint64_t spread(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+std::uint64_t compact(std::uint64_t x) {
+  x &= 0x1249249249249249ULL;
+  x = (x ^ (x >> 2)) & 0x10c30c30c30c30c3ULL;
+  x = (x ^ (x >> 4)) & 0x100f00f00f00f00fULL;
+  x = (x ^ (x >> 8)) & 0x1f0000ff0000ffULL;
+  x = (x ^ (x >> 16)) & 0x1f00000000ffffULL;
+  x = (x ^ (x >> 32)) & 0x1fffffULL;
+  return x;
+}
+
+// The grid of the Morton (z-) order: 2^21 cells a side over the points' bounding box
+// (cubes of its longest side). A point's key interleaves its cell's three coordinates'
+// bits, so the points of any aligned block of 2^s cells a side have consecutive keys.
+struct MortonGrid {
+  static constexpr double kCells = 2097151.0;  // 2^21 - 1
+  Eigen::RowVector3d lo{0, 0, 0};
+  double extent = 1e-12;  // mm
+  explicit MortonGrid(const CloudPoints& points) {
+    if (points.rows() == 0) return;
+    lo = points.colwise().minCoeff();
+    extent = std::max((points.colwise().maxCoeff() - lo).maxCoeff(), 1e-12);
+  }
+  // x along axis d in cells, in [0, 2^21 - 1] (a NaN goes to 0); its floor is the cell.
+  double cell(double x, int d) const {
+    const double f = (x - lo(d)) / extent;
+    return f > 0 ? std::min(f, 1.0) * kCells : 0.0;
+  }
+  std::uint64_t key(const CloudPoints& points, std::size_t i) const {
+    std::uint64_t key = 0;
+    for (int d = 0; d < 3; ++d)
+      key |= spread(static_cast<std::uint64_t>(cell(points(static_cast<Eigen::Index>(i), d), d))) << d;
+    return key;
+  }
+};
+
+// The rows of `points` in Morton order; ties by row, so the order is a function of the
+// input.
 std::vector<std::size_t> spatial_order(const CloudPoints& points) {
   const std::size_t n = static_cast<std::size_t>(points.rows());
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   if (n == 0) return order;
-  const Eigen::RowVector3d lo = points.colwise().minCoeff(), hi = points.colwise().maxCoeff();
-  const double extent = std::max((hi - lo).maxCoeff(), 1e-12);
-  constexpr double kCells = 2097151.0;  // 2^21 - 1
-  auto spread = [](std::uint64_t x) {  // 21 bits -> every third of 63
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffULL;
-    x = (x | x << 16) & 0x1f0000ff0000ffULL;
-    x = (x | x << 8) & 0x100f00f00f00f00fULL;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-    x = (x | x << 2) & 0x1249249249249249ULL;
-    return x;
-  };
+  const MortonGrid grid(points);
   std::vector<std::pair<std::uint64_t, std::size_t>> keyed(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const tbb::blocked_range<std::size_t>& b) {
-    for (std::size_t i = b.begin(); i < b.end(); ++i) {
-      std::uint64_t key = 0;
-      for (int d = 0; d < 3; ++d) {
-        const double f = (points(static_cast<Eigen::Index>(i), d) - lo(d)) / extent;
-        const double cell = f > 0 ? std::min(f, 1.0) * kCells : 0.0;  // (a NaN goes to 0)
-        key |= spread(static_cast<std::uint64_t>(cell)) << d;
-      }
-      keyed[i] = {key, i};
-    }
+    for (std::size_t i = b.begin(); i < b.end(); ++i) keyed[i] = {grid.key(points, i), i};
   });
   // (Keys with their rows are unique: the order is the same however the sort runs.)
   tbb::parallel_sort(keyed.begin(), keyed.end());
@@ -139,19 +165,22 @@ ScanSurface::ScanSurface(const CloudPoints& points, const std::vector<std::size_
 ScanSurface::~ScanSurface() = default;
 
 ScanSurface::Plane ScanSurface::fit(std::size_t i) const {
-  Plane pl;
   // One query serves both: the plane's k nearest come first in the boundary test's
   // larger neighbourhood (knn returns them nearest first).
   const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), size());
-  const std::size_t k = std::min(p_.k, kb);
-  Scratch<std::size_t, 64> idx_buf(kb);
-  Scratch<double, 64> d2_buf(kb), angle_buf(kb), ax_buf(kb), ay_buf(kb);
-  std::size_t* idx = idx_buf.data();
-  double *d2 = d2_buf.data(), *angle = angle_buf.data(), *ax = ax_buf.data(), *ay = ay_buf.data();
+  Scratch<std::size_t, 64> idx(kb);
+  Scratch<double, 64> d2(kb);
   const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
-  const std::size_t nb = tree_.knn(q.data(), kb, idx, d2);
-  const std::size_t n = std::min(k, nb);
+  return fit(i, idx.data(), d2.data(), tree_.knn(q.data(), kb, idx.data(), d2.data()));
+}
+
+ScanSurface::Plane ScanSurface::fit(std::size_t i, const std::size_t* idx, const double* d2, std::size_t nb) const {
+  Plane pl;
+  const std::size_t n = std::min(p_.k, nb);
   if (n < 3) return pl;
+  Scratch<double, 64> angle_buf(nb), ax_buf(nb), ay_buf(nb);
+  double *angle = angle_buf.data(), *ax = ax_buf.data(), *ay = ay_buf.data();
+  const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
   auto at = [&](std::size_t j) -> Eigen::Vector3d {
     return points_.row(static_cast<Eigen::Index>(idx[j])).transpose();
   };
@@ -257,7 +286,101 @@ const ScanSurface::Plane& ScanSurface::plane(std::size_t i) const {
 }
 
 void ScanSurface::fit_all() const {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, size(), 4096), [&](const tbb::blocked_range<std::size_t>& b) {
+  const std::size_t n_all = size();
+  const std::size_t kb = std::min(std::max(p_.k, p_.boundary_k), n_all);
+  // The neighbours of a whole block at once: points_ is in Morton order, so the points of
+  // an aligned cube of the Morton grid are consecutive rows, and a query's kb nearest lie
+  // among the 27 cubes about its own when their distance is under its distance to the
+  // block's outside. knn_among() takes them from there where that gives the tree's very
+  // answer (elsewhere the tree answers): the same planes, for a fraction of the tree's
+  // search. Cubes of 2^shift cells a side, about the (kb+1)-th neighbour's distance of
+  // most points (from a sample).
+  const MortonGrid grid(points_);
+  int shift = 21;
+  if (n_all > kb) {
+    constexpr std::size_t kSamples = 256;
+    std::vector<double> reach;
+    Scratch<std::size_t, 64> idx(kb + 1);
+    Scratch<double, 64> d2(kb + 1);
+    for (std::size_t t = 0; t < kSamples; ++t) {
+      const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>((2 * t + 1) * n_all / (2 * kSamples))).transpose();
+      if (tree_.knn(q.data(), kb + 1, idx.data(), d2.data()) == kb + 1) reach.push_back(std::sqrt(d2.data()[kb]));
+    }
+    if (!reach.empty()) {
+      const auto q3 = reach.begin() + static_cast<std::ptrdiff_t>(3 * reach.size() / 4);
+      std::nth_element(reach.begin(), q3, reach.end());
+      const double want = *q3 * MortonGrid::kCells / grid.extent;  // in cells
+      shift = 0;
+      while (shift < 21 && std::ldexp(1.0, shift) < want) ++shift;
+    }
+  }
+  std::vector<std::uint64_t> cube;        // the occupied cubes' keys (a point's key >> 3 shift)
+  std::vector<std::size_t> cube_begin;    // and their first rows; then size()
+  for (std::size_t i = 0; i < n_all; ++i) {
+    const std::uint64_t c = grid.key(points_, i) >> (3 * shift);
+    if (cube.empty() || cube.back() != c) {
+      cube.push_back(c);
+      cube_begin.push_back(i);
+    }
+  }
+  cube_begin.push_back(n_all);
+  const double side = std::ldexp(1.0, shift);  // cells
+  const std::int64_t last = std::int64_t{0x1fffff} >> shift;
+  // The next point's (kb+1)-th neighbour is rarely over 1.1 times as far (a guess; a
+  // wrong one costs a second pass over the candidates).
+  constexpr float kGuess = 1.2f;
+  constexpr std::size_t kMaxCandidates = 4096;  // a denser block is left to the tree
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cube.size(), 16), [&](const tbb::blocked_range<std::size_t>& b) {
+    CompactKdTree::Candidates cand;
+    Scratch<std::size_t, 64> idx(kb);
+    Scratch<double, 64> d2(kb);
+    for (std::size_t c = b.begin(); c < b.end(); ++c) {
+      std::int64_t at[3];
+      for (int d = 0; d < 3; ++d) at[d] = static_cast<std::int64_t>(compact(cube[c] << (3 * shift) >> d) >> shift);
+      cand.clear();
+      for (std::int64_t dz = -1; dz <= 1; ++dz)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dx = -1; dx <= 1; ++dx) {
+            const std::int64_t x = at[0] + dx, y = at[1] + dy, z = at[2] + dz;
+            if (x < 0 || y < 0 || z < 0 || x > last || y > last || z > last) continue;
+            const std::uint64_t key = (spread(static_cast<std::uint64_t>(x) << shift) |
+                                       spread(static_cast<std::uint64_t>(y) << shift) << 1 |
+                                       spread(static_cast<std::uint64_t>(z) << shift) << 2) >>
+                                      (3 * shift);
+            const auto it = std::lower_bound(cube.begin(), cube.end(), key);
+            if (it == cube.end() || *it != key) continue;
+            const auto j = static_cast<std::size_t>(it - cube.begin());
+            tree_.gather(cube_begin[j], cube_begin[j + 1], cand);
+          }
+      float limit2 = std::numeric_limits<float>::infinity();
+      for (std::size_t i = cube_begin[c]; i < cube_begin[c + 1]; ++i) {
+        std::atomic<std::uint8_t>& st = state_[i];
+        std::uint8_t expected = 0;
+        if (!st.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) continue;  // fitted, or being fitted
+        const Eigen::Vector3d q = points_.row(static_cast<Eigen::Index>(i)).transpose();
+        // Every point outside the block is at least this far from q (mm): its cell is
+        // off the block's on some axis. (Less a margin for the rounding of the cells.)
+        double reach = std::numeric_limits<double>::infinity();
+        for (int d = 0; d < 3; ++d) {
+          const double v = grid.cell(q(d), d);
+          reach = std::min({reach, v - (static_cast<double>(at[d]) - 1.0) * side, (static_cast<double>(at[d]) + 2.0) * side - v});
+        }
+        reach = (reach - 1e-6 * side) * grid.extent / MortonGrid::kCells;
+        // A guess at the next neighbourhood's size: this one's, moved (only narrows the
+        // candidates knn_among() sorts; it checks its answer regardless).
+        if (std::isfinite(limit2)) limit2 *= kGuess;
+        std::size_t nb = kb;
+        if (cand.row.size() > kMaxCandidates || !tree_.knn_among(q.data(), kb, cand, reach, limit2, idx.data(), d2.data())) {
+          nb = tree_.knn(q.data(), kb, idx.data(), d2.data());
+          limit2 = std::numeric_limits<float>::infinity();
+        }
+        planes_[i] = fit(i, idx.data(), d2.data(), nb);
+        st.store(2, std::memory_order_release);
+      }
+    }
+  });
+  // Any point another thread was fitting meanwhile: wait for it.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_all, 4096), [&](const tbb::blocked_range<std::size_t>& b) {
     for (std::size_t i = b.begin(); i < b.end(); ++i) plane(i);
   });
   // Each point's distance to the nearest boundary point: a tree of the boundary points

@@ -189,6 +189,8 @@ class ScanSurface {
     Eigen::Vector3d gap{0, 0, 0};  // unit, in the tangent plane: toward the opening
   };
   Plane fit(std::size_t i) const;
+  // The plane of point i from its nb nearest idx (squared distances d2, nearest first).
+  Plane fit(std::size_t i, const std::size_t* idx, const double* d2, std::size_t nb) const;
   // Distance from q to the local triangulation of its n nearest points idx (squared
   // distances d2, nearest first), seen in their least-squares plane (centroid c, axes:
   // the covariance's eigenvectors, ascending).

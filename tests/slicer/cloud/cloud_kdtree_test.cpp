@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
+#include <memory>
 #include <random>
+#include <vector>
 
 namespace cloudrp {
 namespace {
@@ -88,6 +91,51 @@ TEST(CompactKdTree, KnnMatchesBruteForceAndGivesExactDistances) {
       }
     }
   }
+}
+
+// knn_among gives knn's very answer, or declines: on a random cloud (where it mostly
+// answers), on a lattice (every distance tied many times over) and on a cloud of
+// doubled points; its candidates every point within a cube about the query (reach: half
+// the cube's side), its guesses none, too small and too large.
+TEST(CompactKdTree, KnnAmongIsKnnOrDeclines) {
+  CloudPoints lattice(1000, 3), doubled = random_cloud(1000);
+  for (int i = 0; i < 1000; ++i) {
+    lattice.row(i) << i % 10, i / 10 % 10, i / 100;
+    if (i % 2 == 1) doubled.row(i) = doubled.row(i - 1);
+  }
+  const std::vector<CloudPoints> clouds = {random_cloud(3000), lattice, doubled};
+  const double half[] = {30.0, 3.0, 40.0};  // mm
+  std::mt19937_64 rng(11);
+  int answered[3] = {0, 0, 0}, asked = 0;
+  for (std::size_t c = 0; c < clouds.size(); ++c) {
+    const CloudPoints& p = clouds[c];
+    const CompactKdTree tree(p);
+    const double box = p.col(0).maxCoeff();
+    for (int t = 0; t < 200; ++t) {
+      Eigen::RowVector3d q = p.row(static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(p.rows())));
+      if (t % 2 == 1)
+        for (int a = 0; a < 3; ++a) q(a) = box * static_cast<double>(rng() % 10000) / 10000.0;
+      CompactKdTree::Candidates cand;
+      for (Eigen::Index i = 0; i < p.rows(); ++i)
+        if (((p.row(i) - q).array().abs() < half[c]).all())
+          tree.gather(static_cast<std::size_t>(i), static_cast<std::size_t>(i) + 1, cand);
+      for (const std::size_t k : {std::size_t{1}, std::size_t{8}, std::size_t{32}})
+        for (const float guess : {std::numeric_limits<float>::infinity(), 1e-3f, 1e4f}) {
+          std::vector<std::size_t> idx(k), ref_idx(k);
+          std::vector<double> d2(k), ref_d2(k);
+          float limit2 = guess;
+          if (c == 0) ++asked;
+          if (!tree.knn_among(q.data(), k, cand, half[c], limit2, idx.data(), d2.data())) continue;
+          ++answered[c];
+          ASSERT_EQ(tree.knn(q.data(), k, ref_idx.data(), ref_d2.data()), k);
+          EXPECT_EQ(idx, ref_idx);
+          EXPECT_EQ(d2, ref_d2);
+          EXPECT_GT(limit2, 0.0f);
+        }
+    }
+  }
+  EXPECT_GT(answered[0], asked * 9 / 10);
+  EXPECT_GT(answered[1], 0);  // (where the k-th and the next are not tied)
 }
 
 TEST(CompactKdTree, AnEmptyCloudHasNoNeighbours) {
