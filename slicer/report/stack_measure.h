@@ -12,7 +12,7 @@
 //   part          part → scan: the part's surface against the scan (part_surface_error.h,
 //                 report_surface_params(tol));
 //   outlier_dist  each stray point's distance to the part (outlier_table.h).
-// Deterministic; parallel inside each measure.
+// Deterministic; the measures run side by side, each parallel inside.
 #pragma once
 
 #include <vector>
