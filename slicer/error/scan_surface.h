@@ -145,11 +145,11 @@ class ScanSurface {
 
   // Fit every point's plane now, in parallel and in spatial order: for a caller that
   // will query all over the cloud (the slicer's judge touches nearly every point's
-  // plane; on the 1.1 M-point cow 2.1 s on 2 cores, against 9.4 s of one core fitting
-  // them one query at a time in the file's order). Optional; it also finds each point's
-  // distance to the scan's boundary, which spares sample() its wider look far from any
-  // opening (the same answers, sooner). Not thread-safe against queries running at the
-  // same time: call it before querying from several threads.
+  // plane; on the 1.1 M-point cow 1.3 s on 2 cores, 2.6 s of CPU, against 9.4 s of one
+  // core fitting them one query at a time in the file's order). Optional; it also finds
+  // each point's distance to the scan's boundary, which spares sample() its wider look
+  // far from any opening (the same answers, sooner). Not thread-safe against queries
+  // running at the same time: call it before querying from several threads.
   void fit_all() const;
 
   // Distance (mm) from q to the scanned surface (see the model above); +inf for an
