@@ -145,11 +145,11 @@ class ScanSurface {
 
   // Fit every point's plane now, in parallel and in spatial order: for a caller that
   // will query all over the cloud (the slicer's judge touches nearly every point's
-  // plane; on the 1.1 M-point cow 2.1 s on 2 cores, against 9.4 s of one core fitting
-  // them one query at a time in the file's order). Optional; it also finds each point's
-  // distance to the scan's boundary, which spares sample() its wider look far from any
-  // opening (the same answers, sooner). Not thread-safe against queries running at the
-  // same time: call it before querying from several threads.
+  // plane; on the 1.1 M-point cow 1.3 s on 2 cores, 2.6 s of CPU, against 9.4 s of one
+  // core fitting them one query at a time in the file's order). Optional; it also finds
+  // each point's distance to the scan's boundary, which spares sample() its wider look
+  // far from any opening (the same answers, sooner). Not thread-safe against queries
+  // running at the same time: call it before querying from several threads.
   void fit_all() const;
 
   // Distance (mm) from q to the scanned surface (see the model above); +inf for an
@@ -189,6 +189,8 @@ class ScanSurface {
     Eigen::Vector3d gap{0, 0, 0};  // unit, in the tangent plane: toward the opening
   };
   Plane fit(std::size_t i) const;
+  // The plane of point i from its nb nearest idx (squared distances d2, nearest first).
+  Plane fit(std::size_t i, const std::size_t* idx, const double* d2, std::size_t nb) const;
   // Distance from q to the local triangulation of its n nearest points idx (squared
   // distances d2, nearest first), seen in their least-squares plane (centroid c, axes:
   // the covariance's eigenvectors, ascending).
