@@ -58,13 +58,6 @@ class Components {
   std::vector<std::uint32_t> parent_, size_;
 };
 
-double dist2_rows(const CloudPoints& p, std::size_t a, std::size_t b) {
-  const double* x = p.data() + 3 * a;
-  const double* y = p.data() + 3 * b;
-  const double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
-  return dx * dx + dy * dy + dz * dz;
-}
-
 }  // namespace
 
 OutlierResult detect_outliers(const CloudPoints& points, const CloudKdTree& tree, double spacing,
@@ -79,11 +72,20 @@ OutlierResult detect_outliers(const CloudPoints& points, const CloudKdTree& tree
     throw std::invalid_argument("detect_outliers: more than 4e9 points");
   const std::size_t k = params.k;
 
-  // 1. The k nearest other points of every point, and the mean distance to them.
+  // The link radius of step 4, known now: which k-NN edges are links is decided here,
+  // from the squared distances the tree has just computed (the very figures a second
+  // computation from the rows gives: the same differences, summed in the same order),
+  // not in the sequential linking, where reading both ends' rows was half its time.
+  const double link_mm = params.link_mm > 0 ? params.link_mm : params.link_factor * spacing;
+  const double link2 = link_mm * link_mm;
+
+  // 1. The k nearest other points of every point, the mean distance to them, and which
+  // of them lie within the link radius (bit m of link_bits for the m-th neighbour).
   // (Visited in the tree's leaf order, for memory locality; each point's answer goes to
   // its own slot, so the order changes nothing else.)
   std::vector<std::uint32_t> nbr(n * k);
   std::vector<double> mean(n);
+  std::vector<std::uint64_t> link_bits(n);
   const std::vector<std::size_t>& order = tree.leaf_order();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
     std::vector<std::size_t> idx(k + 1);
@@ -104,6 +106,7 @@ OutlierResult detect_outliers(const CloudPoints& points, const CloudKdTree& tree
         }
         nbr[i * k + m] = static_cast<std::uint32_t>(idx[j]);
         sum += std::sqrt(d2[j]);
+        if (d2[j] <= link2) link_bits[i] |= std::uint64_t{1} << m;
         ++m;
       }
       for (std::size_t j = m; j < k; ++j) nbr[i * k + j] = static_cast<std::uint32_t>(i);
@@ -137,16 +140,15 @@ OutlierResult detect_outliers(const CloudPoints& points, const CloudKdTree& tree
   }
 
   // 4. Components at the link radius, over the points not isolated.
-  res.link_mm = params.link_mm > 0 ? params.link_mm : params.link_factor * spacing;
+  res.link_mm = link_mm;
   res.cluster_points = params.cluster_points > 0 ? params.cluster_points : std::max<std::size_t>(100, n / 1000);
   if (res.link_mm > 0) {
-    const double link2 = res.link_mm * res.link_mm;
     Components comp(n);
     for (std::size_t i = 0; i < n; ++i) {
       if (flag[i]) continue;
       for (std::size_t j = 0; j < k; ++j) {
         const std::uint32_t b = nbr[i * k + j];
-        if (b != i && !flag[b] && dist2_rows(points, i, b) <= link2) comp.join(static_cast<std::uint32_t>(i), b);
+        if (b != i && !flag[b] && (link_bits[i] >> j & 1)) comp.join(static_cast<std::uint32_t>(i), b);
       }
     }
     std::uint32_t largest = 0;
