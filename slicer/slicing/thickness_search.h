@@ -30,7 +30,8 @@
 //     surface), then narrow the bracket between the thickest that held and the thinnest
 //     that failed to `precision`. Candidates are judged two at
 //     a time, in parallel — the same two whatever the thread count, so the result does
-//     not depend on it.
+//     not depend on it; where the first's answer settles the round, the second stops at
+//     its next stage, unread (Sizing::two).
 //     The thesis restricted the band width to 0.7–0.9 ε so its polygons would converge;
 //     here the measure is the arbiter, so no such margin is needed.
 //  Points of the candidate that miss ε only for want of a cap on its top plane, and lie
