@@ -217,10 +217,10 @@ std::vector<SortedLoop> sort_loops(const std::vector<Vec2d>& pts, const SortLoop
   std::vector<std::size_t> weight(nodes.size(), 0);
   {
     const PointGrid ng(nodes, r);
-    for (const Vec2d& q : pts) {
-      const int k = ng.nearest(q, 2.0 * r);
+    std::vector<int> nearest(pts.size());  // found in parallel, counted in order
+    tbb::parallel_for(std::size_t{0}, pts.size(), [&](std::size_t i) { nearest[i] = ng.nearest(pts[i], 2.0 * r); });
+    for (const int k : nearest)
       if (k >= 0) ++weight[static_cast<std::size_t>(k)];
-    }
   }
 
   // 2–3. Trees and their longest paths.

@@ -1,6 +1,10 @@
 // refine_polygon.cpp — see refine_polygon.h and wavelet_curve.h (departures 1, 2, 4, 5).
 #include "slicer/was/refine_polygon.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <limits>
 #include <utility>
@@ -24,32 +28,43 @@ PolygonRefiner::PolygonRefiner(std::vector<CurveVertex> poly, const CoefficientL
 // should fail fast.
 void PolygonRefiner::verify(int max_rounds) {
   if (poly_.empty()) return;
-  std::vector<char> hopeless(static_cast<std::size_t>(data_.rows()), 0);
+  // The data points are judged in parallel: each one's verdict reads the polygon only,
+  // and the lifts they ask for are a set (apply() sorts them and drops repeats), so the
+  // order in which they are found does not matter.
+  const std::size_t n = static_cast<std::size_t>(data_.rows());
+  auto point = [&](std::size_t i) -> Eigen::Vector2d { return data_.row(static_cast<Index>(i)).transpose(); };
+  std::vector<char> hopeless(n, 0);
   if (L_) {
     const SegmentGrid finest(L_->at(L_->J), true);
-    for (Index i = 0; i < data_.rows(); ++i)
-      hopeless[static_cast<std::size_t>(i)] = finest.nearest(data_.row(i).transpose()).distance > tol_;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& b) {
+      for (std::size_t i = b.begin(); i < b.end(); ++i) hopeless[i] = finest.nearest(point(i)).distance > tol_;
+    });
   }
   for (int round = 0; round < max_rounds; ++round) {
     const SegmentGrid grid(points_of(poly_), true);
-    std::vector<CurveKey> lift;
-    for (Index i = 0; i < data_.rows(); ++i) {
-      if (hopeless[static_cast<std::size_t>(i)]) continue;
-      const Eigen::Vector2d q = data_.row(i).transpose();
-      const SegmentGrid::Nearest hit = grid.nearest(q);
-      if (hit.distance <= tol_) continue;
-      if (!mark_edge(hit.edge, lift)) {
-        // The nearest edge is finest already: the nearest coarser edge close by may be
-        // what hides the detail.
-        Index best = -1;
-        double best_d = std::numeric_limits<double>::infinity();
-        for (const Index e : grid.edges_within(q, hit.distance + tol_)) {
-          const double d = grid.edge_distance(e, q);
-          if (d < best_d && can_lift_edge(e)) best = e, best_d = d;
+    tbb::enumerable_thread_specific<std::vector<CurveKey>> found;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& b) {
+      std::vector<CurveKey>& lift = found.local();
+      for (std::size_t i = b.begin(); i < b.end(); ++i) {
+        if (hopeless[i]) continue;
+        const Eigen::Vector2d q = point(i);
+        const SegmentGrid::Nearest hit = grid.nearest(q);
+        if (hit.distance <= tol_) continue;
+        if (!mark_edge(hit.edge, lift)) {
+          // The nearest edge is finest already: the nearest coarser edge close by may be
+          // what hides the detail.
+          Index best = -1;
+          double best_d = std::numeric_limits<double>::infinity();
+          for (const Index e : grid.edges_within(q, hit.distance + tol_)) {
+            const double d = grid.edge_distance(e, q);
+            if (d < best_d && can_lift_edge(e)) best = e, best_d = d;
+          }
+          if (best >= 0) mark_edge(best, lift);
         }
-        if (best >= 0) mark_edge(best, lift);
       }
-    }
+    });
+    std::vector<CurveKey> lift;
+    for (const std::vector<CurveKey>& part : found) lift.insert(lift.end(), part.begin(), part.end());
     if (!apply(lift)) break;
     ++stats_.refinement_rounds;
   }
