@@ -17,6 +17,7 @@
 #include "machine/spec_from_profile.h"
 #include "slicer/layers/read_cli.h"
 #include "tests/app/run_cloudrp.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -27,19 +28,6 @@ fs::path sample(const std::string& name) { return fs::path(CLOUDRP_TEST_DATA_DIR
 
 std::string fixed_profile() { return std::string(CLOUDRP_SOURCE_DIR) + "/config/profiles/sim-fixed.yaml"; }
 
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    std::string t = (fs::temp_directory_path() / "cloudrp-resample-XXXXXX").string();
-    if (::mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp");
-    dir = t;
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-
 std::size_t vertices(const Layer& l) {
   std::size_t n = 0;
   for (const auto& c : l.contours) n += c.points.size();
@@ -49,11 +37,11 @@ std::size_t vertices(const Layer& l) {
 class ResampleVendorFile : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ResampleVendorFile, WritesTheStackSendBuildsOnAFixedThicknessMachine) {
-  Scratch s;
+  const cloudrp::test::TempDir s("resample");
   const machine::MachineSpec spec = machine::spec_from_profile(config::load_profile(fixed_profile()));
   ASSERT_FALSE(spec.variable_thickness);
   const double t = spec.fixed_thickness_mm;
-  const fs::path out = s.dir / "uniform.cli";
+  const fs::path out = s.path / "uniform.cli";
   const auto r = test::run_cloudrp({"resample", sample(GetParam()).string(), "--thickness",
                                     std::to_string(t), "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;

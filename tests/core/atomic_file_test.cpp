@@ -11,23 +11,16 @@
 #include <sstream>
 
 #include "core/format_error.h"
+#include "tests/support/temp_dir.h"
 
 namespace cloudrp {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Dir {
-  fs::path path;
-  Dir() {
-    std::string t = (fs::temp_directory_path() / "cloudrp-atomic-XXXXXX").string();
-    if (::mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp");
-    path = t;
-  }
-  ~Dir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+// The test's directory (tests/support/temp_dir.h) and how many entries it holds.
+struct Dir : test::TempDir {
+  Dir() : TempDir("atomic") {}
   std::size_t files() const {
     std::size_t n = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(path)) ++n;
