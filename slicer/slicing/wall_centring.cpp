@@ -84,7 +84,11 @@ Paths centre_walls(const Paths& region, double z_bottom, double z_top, const Sca
         terms.push_back({s.signed_distance, ak});
       }
       if (terms.size() < 2) continue;
-      out[i] = v + minimax_shift(terms, params.max_move) * nrm;
+      // The limit is on the distance's change, not the step's: a slope at angle α from
+      // level has a_k = sin α, and a wall a horizontal h off it lies h·sin α from it.
+      double amin = 1.0;
+      for (const Term& t : terms) amin = std::min(amin, std::fabs(t.a));
+      out[i] = v + minimax_shift(terms, params.max_move / amin) * nrm;
     }
     Loop2d simple = params.simplify_tol > 0 ? simplify_loop(out, params.simplify_tol) : out;
     if (simple.size() >= 3) loops.push_back(std::move(simple));

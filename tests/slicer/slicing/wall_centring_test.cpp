@@ -88,6 +88,46 @@ TEST(CentreWalls, ASphereSlabsWallMovesToTheMinimaxRadius) {
   EXPECT_NEAR(after, best, 0.004) << "before " << before << " optimum " << best;
 }
 
+TEST(CentreWalls, AWallSidewaysOfAGentleSlopeMovesOntoIt) {
+  // A cone 20° from level (z = (R0 − r) tan 20°), its wall 0.2 mm outside the slab's
+  // mid-height crossing: 0.2 sin 20° = 0.068 mm too far at mid-height. The planes'
+  // normals have a horizontal part sin 20° = 0.34, so the limit on the distance's change
+  // (max_move 0.075) allows 0.22 mm sideways; the best wall of a 0.05 mm slab there lies
+  // (t/2) cos 20° = 0.023 mm from the cone at its edges.
+  const double R0 = 3.0, alpha = 20.0 * std::numbers::pi / 180.0, z0 = 0.35, z1 = 0.40;
+  std::vector<Eigen::Vector3d> v;
+  for (double r = 1.0; r <= 3.0; r += 0.02) {
+    const int n = static_cast<int>(2 * std::numbers::pi * r / 0.02);
+    for (int j = 0; j < n; ++j) {
+      const double a = 2 * std::numbers::pi * j / n;
+      v.emplace_back(r * std::cos(a), r * std::sin(a), (R0 - r) * std::tan(alpha));
+    }
+  }
+  const ScanSurface scan(to_cloud(v));
+  const double rm = R0 - 0.5 * (z0 + z1) / std::tan(alpha);
+  const Paths start = circle(rm + 0.2, 200);
+  auto worst = [&](const Paths& region) {  // exact distance to the cone's side
+    double w = 0;
+    for (const Point2& q : region[0])
+      for (int k = 0; k <= 20; ++k) {
+        const double r = std::hypot(to_mm(q.x), to_mm(q.y)), z = z0 + (z1 - z0) * k / 20.0;
+        w = std::max(w, std::fabs((r - R0) * std::sin(alpha) + z * std::cos(alpha)));
+      }
+    return w;
+  };
+  WallCentringParams wp;
+  wp.max_move = 0.075;
+  wp.reach = 0.45;
+  wp.height_step = 0.025;
+  wp.spacing = 0.15;
+  wp.simplify_tol = 0.002;
+  const Paths moved = centre_walls(start, z0, z1, scan, wp);
+  ASSERT_EQ(moved.size(), 1u);
+  const double best = 0.5 * (z1 - z0) * std::cos(alpha);
+  EXPECT_GT(worst(start), 0.085);
+  EXPECT_NEAR(worst(moved), best, 0.003) << "before " << worst(start);
+}
+
 TEST(CentreWalls, AWallOnAVerticalCylinderStaysWhereItIs) {
   std::vector<Eigen::Vector3d> v;
   const double r = 1.5;
