@@ -5,6 +5,7 @@
 #include "slicer/geometry/contour_validity.h"
 #include "slicer/geometry/region_ops.h"
 #include "slicer/slicing/band_walls.h"
+#include "slicer/slicing/bridge_openings.h"
 #include "slicer/slicing/empty_columns.h"
 #include "slicer/slicing/wall_centring.h"
 #include "slicer/slicing/wall_coverage.h"
@@ -479,6 +480,14 @@ ThicknessSearch::Candidate ThicknessSearch::evaluate(double t, bool strict, bool
       if (!shadow.empty()) {
         const double out = region_area_mm2(region_difference(shadow, offset_region(regions_.back(), p_.tol)));
         shadow_first = out <= 0.01 * region_area_mm2(shadow);
+        // Nested in the layer below: where an opening of the scan (an occluded patch on
+        // the side) left the columns empty, the part is closed across it within the layer
+        // below, as the walls' chord would (bridge_openings.h).
+        if (shadow_first) {
+          shadow = bridge_openings(shadow, regions_.back(), 0.5 * (z_ + zt), *p_.scan, p_.contour.cap_cell,
+                                   p_.contour.cap_close_cells, p_.tol);
+          if (p_.sliver_width > 0) shadow = drop_slivers(shadow, p_.sliver_width);
+        }
       }
       if (!shadow_first && !regions_.back().empty()) {
         // An underside (the body widens upwards here): the shadow below, which holds the
