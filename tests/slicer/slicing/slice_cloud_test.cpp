@@ -310,10 +310,11 @@ TEST(SliceCloud, ABallsCrownSampledAtRandomHoldsBothWays) {
   for (std::size_t k = 0; k < r.stack.size(); ++k) EXPECT_EQ(r.stack.layers[k].contours.size(), 1u) << "layer " << k;
 }
 
-// Issue 9, open: on the scan-like cloud no thickness down to the minimum holds both
-// halves on many layers, so scan -> part fails there too (points beyond ε where those
-// layers are taken at the minimum). Disabled until it holds; run it with
-// --gtest_also_run_disabled_tests to see the figures.
+// Open: the scan-like cloud at 40k points (median spacing 0.13 mm against ε 0.15; at the
+// 100k points of bench/slice_cases.sh both halves hold, by both methods) has 66 layers
+// no thickness down to the minimum holds, most at its first occluded patch, where the
+// walls cut across it (docs/results/two-sided.md, stop 21). Disabled until it holds
+// (76 s); run it with --gtest_also_run_disabled_tests to see the figures.
 TEST(SliceCloud, DISABLED_ScanLikeCloudOpenAtTheBottomHoldsBothWays) {
   const SliceResult r = slice_cloud(synth("scan", 40000), params(0.15, 0.05));
   expect_sound(r, 0.15);
