@@ -31,6 +31,17 @@ CloudPoints sphere_cloud(double R, int rings, int per_ring) {
   return to_cloud(v);
 }
 
+// The centring's parameters (mm): max_move, reach, height_step, spacing, simplify_tol.
+WallCentringParams centring(double max_move, double reach, double height_step, double spacing, double simplify) {
+  WallCentringParams wp;
+  wp.max_move = max_move;
+  wp.reach = reach;
+  wp.height_step = height_step;
+  wp.spacing = spacing;
+  wp.simplify_tol = simplify;
+  return wp;
+}
+
 Paths circle(double r, int n) {
   Path p;
   for (int i = 0; i < n; ++i) p.push_back(to_point(r * std::cos(2 * std::numbers::pi * i / n), r * std::sin(2 * std::numbers::pi * i / n)));
@@ -72,13 +83,7 @@ TEST(CentreWalls, ASphereSlabsWallMovesToTheMinimaxRadius) {
     (std::sqrt(r * r + z0 * z0) - R > R - std::sqrt(r * r + z1 * z1) ? hi : lo) = r;
   }
   const double best = std::sqrt(lo * lo + z0 * z0) - R;
-  WallCentringParams wp;
-  wp.max_move = 0.04;
-  wp.reach = 0.24;
-  wp.height_step = 0.04;
-  wp.spacing = 0.08;
-  wp.simplify_tol = 0.005;
-  const Paths moved = centre_walls(start, z0, z1, scan, wp);
+  const Paths moved = centre_walls(start, z0, z1, scan, centring(0.04, 0.24, 0.04, 0.08, 0.005));
   ASSERT_EQ(moved.size(), 1u);
   const double before = worst_wall_distance(start, z0, z1, R), after = worst_wall_distance(moved, z0, z1, R);
   EXPECT_GT(before, 0.08);
@@ -115,13 +120,7 @@ TEST(CentreWalls, AWallSidewaysOfAGentleSlopeMovesOntoIt) {
       }
     return w;
   };
-  WallCentringParams wp;
-  wp.max_move = 0.075;
-  wp.reach = 0.45;
-  wp.height_step = 0.025;
-  wp.spacing = 0.15;
-  wp.simplify_tol = 0.002;
-  const Paths moved = centre_walls(start, z0, z1, scan, wp);
+  const Paths moved = centre_walls(start, z0, z1, scan, centring(0.075, 0.45, 0.025, 0.15, 0.002));
   ASSERT_EQ(moved.size(), 1u);
   const double best = 0.5 * (z1 - z0) * std::cos(alpha);
   EXPECT_GT(worst(start), 0.085);
