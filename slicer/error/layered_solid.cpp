@@ -137,4 +137,80 @@ double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double
   return found ? best : RegionIndex::kInf;
 }
 
+bool LayeredSolid::within(const Eigen::Vector3d& p, const Horizon& h, double tol, const ExtraLayer* extra) const {
+  if (!(tol > 0)) return distance(p, h, 0.0, extra) <= tol;
+  // The setup of distance() (above), bounded by tol throughout.
+  const std::size_t stored = tops_.size();
+  const std::size_t all = stored + (extra ? 1 : 0);
+  auto top_of = [&](std::size_t j) { return j < stored ? tops_[j] : extra->z_top; };
+  auto region_of = [&](std::size_t j) -> const RegionIndex& {
+    return j < stored ? regions_[j] : *extra->region;
+  };
+  const std::size_t n =
+      std::min(all, h.last == std::numeric_limits<std::size_t>::max() ? all : h.last + 1);
+  if (n == 0) return false;
+  const std::size_t last = n - 1;
+  const Eigen::Vector2d q(p.x(), p.y());
+  const double z = p.z();
+  auto bottom_of = [&](std::size_t j) { return j == 0 ? z_platform_ : top_of(j - 1); };
+  std::size_t k;
+  if (z <= z_platform_) {
+    k = 0;
+  } else if (z >= top_of(last)) {
+    k = last;
+  } else {
+    const std::size_t m = std::min(n, stored);
+    k = static_cast<std::size_t>(std::upper_bound(tops_.begin(), tops_.begin() + m, z) - tops_.begin());
+    if (k > last) k = last;
+  }
+  auto gap = [&](std::size_t j) {
+    const double zb = bottom_of(j), zt = top_of(j);
+    return z < zb ? zb - z : (z > zt ? z - zt : 0.0);
+  };
+  auto in_region = [&](std::size_t j) { return j <= last && region_of(j).contains(q); };
+  // Each part: -1 too far (and so is everything past it), 1 within tol, 0 not within.
+  const std::size_t top_plane = last + 1;
+  auto cap = [&](std::size_t i) {
+    const double dz = std::fabs(z - bottom_of(i));
+    if (dz > tol) return -1;
+    if (i == top_plane && !h.top_cap) return 0;
+    const bool below = i > 0 && in_region(i - 1);
+    const bool above = i <= last && in_region(i);
+    return below != above ? 1 : 0;
+  };
+  auto wall = [&](std::size_t j) {
+    const double dz = gap(j);
+    if (dz > tol) return -1;
+    // distance()'s figure for an edge at squared distance e2: sqrt(d² + dz²), d = sqrt(e2).
+    return region_of(j).any_within(q, std::sqrt(tol * tol - dz * dz), [&](double e2) {
+             const double d = std::sqrt(e2);
+             return std::sqrt(d * d + dz * dz) <= tol;
+           })
+               ? 1
+               : 0;
+  };
+  for (std::size_t i = k + 1; i-- > 0;)
+    if (const int r = cap(i); r != 0) {
+      if (r > 0) return true;
+      break;
+    }
+  for (std::size_t i = k + 1; i <= top_plane; ++i)
+    if (const int r = cap(i); r != 0) {
+      if (r > 0) return true;
+      break;
+    }
+  if (wall(k) > 0) return true;
+  for (std::size_t j = k; j-- > 0;)
+    if (const int r = wall(j); r != 0) {
+      if (r > 0) return true;
+      break;
+    }
+  for (std::size_t j = k + 1; j <= last; ++j)
+    if (const int r = wall(j); r != 0) {
+      if (r > 0) return true;
+      break;
+    }
+  return false;
+}
+
 }  // namespace cloudrp

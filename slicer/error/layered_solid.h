@@ -76,6 +76,12 @@ class LayeredSolid {
   double distance(const Eigen::Vector3d& p, const Horizon& h, double stop_below,
                   const ExtraLayer* extra) const;
 
+  // Whether distance(p, h, tol, extra) <= tol, sooner: the search ends at the first cap
+  // or wall found within tol (the same answer: each part's distance is computed as
+  // distance() computes it, and the least of them is within tol exactly when some is).
+  // For a judge that asks "within ε?" of every point (the thickness search).
+  bool within(const Eigen::Vector3d& p, const Horizon& h, double tol, const ExtraLayer* extra = nullptr) const;
+
   // Thesis 2D error: distance from p's projection to the contours of layer k.
   double distance_2d(const Eigen::Vector3d& p, std::size_t k) const;
 

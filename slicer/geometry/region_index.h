@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/coord.h"
+#include "slicer/geometry/segment.h"
 
 namespace cloudrp {
 
@@ -35,6 +36,13 @@ class RegionIndex {
 
   // Distance (mm) from q to the nearest boundary edge if it is <= cutoff, else +inf.
   double boundary_distance(const Eigen::Vector2d& q, double cutoff) const;
+  // Whether some boundary edge lies within cutoff of q (mm) and accept(its squared
+  // distance, mm²) holds: edges are visited in no particular order and the first one
+  // accepted ends the search. With an accept that is monotone in the distance (true for
+  // d², then for every smaller d²), the answer is that of
+  // accept(boundary_distance(q, cutoff)²) (when that is finite), sooner.
+  template <class Accept>
+  bool any_within(const Eigen::Vector2d& q, double cutoff, Accept&& accept) const;
   // Distance (mm) from q to the nearest boundary edge, however far (expanding search).
   double boundary_distance(const Eigen::Vector2d& q) const;
   // Whether q lies inside the region (even-odd over all loops).
@@ -58,5 +66,24 @@ class RegionIndex {
   std::vector<std::uint32_t> items_;   // edge indices per cell
   std::vector<std::uint8_t> centre_in_;  // inside state of each cell centre
 };
+
+template <class Accept>
+bool RegionIndex::any_within(const Eigen::Vector2d& q, double cutoff, Accept&& accept) const {
+  if (edges_.empty()) return false;
+  int x0, y0, x1, y1;
+  cell_of(q - Eigen::Vector2d(cutoff, cutoff), x0, y0);
+  cell_of(q + Eigen::Vector2d(cutoff, cutoff), x1, y1);
+  const double cut2 = cutoff * cutoff;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
+      for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
+        const Edge& e = edges_[items_[k]];
+        const double d2 = point_segment_distance2(q, e.a, e.b, DistanceRounding::via_closest);
+        if (d2 <= cut2 && accept(d2)) return true;
+      }
+    }
+  return false;
+}
 
 }  // namespace cloudrp

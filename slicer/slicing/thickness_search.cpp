@@ -137,7 +137,7 @@ bool ThicknessSearch::holds(double z_top, bool top, bool strict, const LayeredSo
   // it on within ε under this top, tried at stop 18, left 32 of the ANSAS cow's points
   // beyond ε; with the shadow reading the scan-like body did not need it.)
   auto check = [&](std::size_t i, std::vector<std::size_t>& local, bool from_below) {
-    if (solid_.distance(cloud_.xyz(i), h, tol, &layer) <= tol) return true;
+    if (solid_.within(cloud_.xyz(i), h, tol, &layer)) return true;
     if (may_defer && !from_below && z_top - cloud_.z(i) <= tol && (!strict || (!flat_.empty() && flat_[i]))) {
       local.push_back(i);
       return true;
@@ -202,7 +202,7 @@ CapDemands ThicknessSearch::cap_demands(const HalfSlabs& slab, bool top, double 
   auto in_below = [&](const Eigen::Vector2d& q) { return k > 0 && solid_.region(k - 1).contains(q); };
   // With the wall region as this layer: a point it already holds needs nothing.
   const LayeredSolid::Horizon h{k, top};
-  auto held = [&](std::size_t i) { return solid_.distance(cloud_.xyz(i), h, tol, &walls) <= tol; };
+  auto held = [&](std::size_t i) { return solid_.within(cloud_.xyz(i), h, tol, &walls); };
   auto put = [&](const Eigen::Vector2d& q, bool inside) { (inside ? d.inside : d.outside).push_back(q); };
   // (A flat point demands its side wherever the wall region puts it on the other: being
   // near some cap of the solid as it stands is not enough, as that cap may be a region

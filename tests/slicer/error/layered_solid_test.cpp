@@ -181,6 +181,44 @@ TEST(LayeredSolid, StopBelowAnswersAtOrBelowTheBoundExactlyWhenTheDistanceIs) {
   EXPECT_GT(above, 300);
 }
 
+TEST(LayeredSolid, WithinIsTheBoundedDistanceWithinTheBound) {
+  // within(p, h, tol) must answer exactly distance(p, h, tol) <= tol — bit for bit the
+  // same decision (the thickness search's judge switched from one to the other without
+  // a stack changing) — and agree with the brute force away from the bound; with an
+  // extra layer on top too.
+  Rng rng{5};
+  int differ = 0, wrong = 0, in = 0, out = 0;
+  std::string first;
+  for (std::size_t st = 0; st < 30; ++st) {
+    const LayerStack s = random_stack(rng);
+    if (s.size() < 2) continue;
+    // The stack less its top layer, and that layer as the extra one.
+    LayerStack lower = s;
+    lower.layers.pop_back();
+    const LayeredSolid solid(lower);
+    const RegionIndex top(contour_paths(s.layers.back()));
+    const LayeredSolid::ExtraLayer extra{s.layers.back().z_top, &top};
+    for (const V3& p : probe_points(s, rng, 100)) {
+      LayeredSolid::Horizon h;
+      if (rng.uniform() < 0.5) {
+        h.last = rng.index(s.size());
+        h.top_cap = rng.uniform() < 0.5;
+      }
+      const double tol = std::pow(10.0, rng.range(-3, 0.7));
+      const bool got = solid.within(p, h, tol, &extra);
+      if (got != (solid.distance(p, h, tol, &extra) <= tol) && differ++ == 0)
+        first = where(p, st) + " tol " + std::to_string(tol);
+      const double truth = bf_solid_distance(s, p, h.last, h.top_cap);
+      if (std::fabs(truth - tol) > kTol && got != (truth <= tol)) ++wrong;
+      (got ? in : out)++;
+    }
+  }
+  EXPECT_EQ(differ, 0) << "first " << first;
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(in, 300);  // both answers are exercised
+  EXPECT_GT(out, 300);
+}
+
 TEST(LayeredSolid, KnownDistancesOnAStepPyramid) {
   // Disk r 10 over [0, 1], disk r 5 over [1, 2] (concentric). Vertex counts high so that
   // the polygons are close to the circles; distances are checked against the polygons.
