@@ -1,12 +1,19 @@
 #!/usr/bin/env bash
 # WAS against ANSAS (thesis ch. 4's comparison, remade): the thesis's three clouds and
-# our own, sliced with each method by the same search and error measure; layers,
-# vertices, max 3D error and time per case, and a plot of error per layer for both
-# methods per case (docs/results/compare-CASE.svg). Writes docs/results/compare-methods.md.
-#   bench/compare_methods.sh [--out DIR]
+# our own, sliced with each method by the same search and measure; layers, vertices,
+# both halves of the tolerance (scan -> part, part -> scan) and time per case, and a plot
+# of both halves per layer for both methods per case (docs/results/compare-CASE.svg).
+# Writes docs/results/compare-methods.md.
+#   bench/compare_methods.sh [--out DIR]   (DIR: the clouds and stacks, default bench-out)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-OUT=${1:-bench-out}
+OUT=bench-out
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) OUT=$2; shift 2 ;;
+    *) echo "usage: $0 [--out DIR]" >&2; exit 2 ;;
+  esac
+done
 CLOUDRP=${CLOUDRP:-build/cloudrp}
 [ -x "$CLOUDRP" ] || { echo "build first: cmake --build build" >&2; exit 2; }
 mkdir -p "$OUT" docs/results
