@@ -47,41 +47,47 @@ double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double
   return distance(p, h, stop_below, nullptr);
 }
 
-double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double stop_below,
-                              const ExtraLayer* extra) const {
-  // Layers 0..size()-1 are stored; `extra`, if given, is layer size().
-  const std::size_t stored = tops_.size();
-  const std::size_t all = stored + (extra ? 1 : 0);
-  auto top_of = [&](std::size_t j) { return j < stored ? tops_[j] : extra->z_top; };
-  auto region_of = [&](std::size_t j) -> const RegionIndex& {
-    return j < stored ? regions_[j] : *extra->region;
-  };
-  const std::size_t n =
-      std::min(all, h.last == std::numeric_limits<std::size_t>::max() ? all : h.last + 1);
-  if (n == 0) return RegionIndex::kInf;
-  const std::size_t last = n - 1;
-  const Eigen::Vector2d q(p.x(), p.y());
-  const double z = p.z();
-  auto bottom_of = [&](std::size_t j) { return j == 0 ? z_platform_ : top_of(j - 1); };
+struct LayeredSolid::View {
+  const LayeredSolid& s;
+  const ExtraLayer* extra;
+  std::size_t stored, n, last, k;
+  Eigen::Vector2d q;
+  double z;
 
-  // The slab of p, or the nearest one when p lies outside the stack's z range.
-  std::size_t k;
-  if (z <= z_platform_) {
-    k = 0;
-  } else if (z >= top_of(last)) {
-    k = last;
-  } else {
-    const std::size_t m = std::min(n, stored);
-    k = static_cast<std::size_t>(std::upper_bound(tops_.begin(), tops_.begin() + m, z) -
-                                 tops_.begin());
-    if (k > last) k = last;
+  View(const LayeredSolid& solid, const Eigen::Vector3d& p, const Horizon& h, const ExtraLayer* x)
+      : s(solid), extra(x), stored(solid.tops_.size()), q(p.x(), p.y()), z(p.z()) {
+    // Layers 0..size()-1 are stored; `extra`, if given, is layer size().
+    const std::size_t all = stored + (extra ? 1 : 0);
+    n = std::min(all, h.last == std::numeric_limits<std::size_t>::max() ? all : h.last + 1);
+    last = n == 0 ? 0 : n - 1;
+    // The slab of p, or the nearest one when p lies outside the stack's z range.
+    if (n == 0 || z <= s.z_platform_) {
+      k = 0;
+    } else if (z >= top_of(last)) {
+      k = last;
+    } else {
+      const std::size_t m = std::min(n, stored);
+      k = static_cast<std::size_t>(std::upper_bound(s.tops_.begin(), s.tops_.begin() + m, z) - s.tops_.begin());
+      if (k > last) k = last;
+    }
   }
-
-  auto gap = [&](std::size_t j) {  // vertical gap from p to slab j
+  double top_of(std::size_t j) const { return j < stored ? s.tops_[j] : extra->z_top; }
+  double bottom_of(std::size_t j) const { return j == 0 ? s.z_platform_ : top_of(j - 1); }
+  const RegionIndex& region_of(std::size_t j) const { return j < stored ? s.regions_[j] : *extra->region; }
+  double gap(std::size_t j) const {  // vertical gap from p to slab j
     const double zb = bottom_of(j), zt = top_of(j);
     return z < zb ? zb - z : (z > zt ? z - zt : 0.0);
-  };
-  auto in_region = [&](std::size_t j) { return j <= last && region_of(j).contains(q); };
+  }
+  bool in_region(std::size_t j) const { return j <= last && region_of(j).contains(q); }
+};
+
+double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double stop_below,
+                              const ExtraLayer* extra) const {
+  const View v(*this, p, h, extra);
+  if (v.n == 0) return RegionIndex::kInf;
+  const std::size_t last = v.last, k = v.k;
+  const Eigen::Vector2d& q = v.q;
+  const double z = v.z;
 
   // `best` starts at the early-stop bound (if any): everything below then only has to
   // look within it. If nothing is found that close, the exact search runs unbounded.
@@ -95,11 +101,11 @@ double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double
   // one of layers i-1 and i covers p's projection.
   const std::size_t top_plane = last + 1;
   auto try_plane = [&](std::size_t i) {
-    const double dz = std::fabs(z - bottom_of(i));
+    const double dz = std::fabs(z - v.bottom_of(i));
     if (dz > best) return false;
     if (i == top_plane && !h.top_cap) return true;  // not a cap (yet): keep looking
-    const bool below = i > 0 && in_region(i - 1);
-    const bool above = i <= last && in_region(i);
+    const bool below = i > 0 && v.in_region(i - 1);
+    const bool above = i <= last && v.in_region(i);
     if (below != above) {
       best = dz;
       found = true;
@@ -108,11 +114,11 @@ double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double
   };
   // Walls: the own slab, then outward while the vertical gap alone can still beat best.
   auto try_wall = [&](std::size_t j) {
-    const double dz = gap(j);
+    const double dz = v.gap(j);
     if (dz > best) return false;
     const double d2 = best < RegionIndex::kInf
-                          ? region_of(j).boundary_distance(q, std::sqrt(best * best - dz * dz))
-                          : region_of(j).boundary_distance(q);
+                          ? v.region_of(j).boundary_distance(q, std::sqrt(best * best - dz * dz))
+                          : v.region_of(j).boundary_distance(q);
     if (d2 < RegionIndex::kInf) {
       const double d = std::sqrt(d2 * d2 + dz * dz);
       if (d <= best) {
@@ -139,50 +145,25 @@ double LayeredSolid::distance(const Eigen::Vector3d& p, const Horizon& h, double
 
 bool LayeredSolid::within(const Eigen::Vector3d& p, const Horizon& h, double tol, const ExtraLayer* extra) const {
   if (!(tol > 0)) return distance(p, h, 0.0, extra) <= tol;
-  // The setup of distance() (above), bounded by tol throughout.
-  const std::size_t stored = tops_.size();
-  const std::size_t all = stored + (extra ? 1 : 0);
-  auto top_of = [&](std::size_t j) { return j < stored ? tops_[j] : extra->z_top; };
-  auto region_of = [&](std::size_t j) -> const RegionIndex& {
-    return j < stored ? regions_[j] : *extra->region;
-  };
-  const std::size_t n =
-      std::min(all, h.last == std::numeric_limits<std::size_t>::max() ? all : h.last + 1);
-  if (n == 0) return false;
-  const std::size_t last = n - 1;
-  const Eigen::Vector2d q(p.x(), p.y());
-  const double z = p.z();
-  auto bottom_of = [&](std::size_t j) { return j == 0 ? z_platform_ : top_of(j - 1); };
-  std::size_t k;
-  if (z <= z_platform_) {
-    k = 0;
-  } else if (z >= top_of(last)) {
-    k = last;
-  } else {
-    const std::size_t m = std::min(n, stored);
-    k = static_cast<std::size_t>(std::upper_bound(tops_.begin(), tops_.begin() + m, z) - tops_.begin());
-    if (k > last) k = last;
-  }
-  auto gap = [&](std::size_t j) {
-    const double zb = bottom_of(j), zt = top_of(j);
-    return z < zb ? zb - z : (z > zt ? z - zt : 0.0);
-  };
-  auto in_region = [&](std::size_t j) { return j <= last && region_of(j).contains(q); };
+  const View v(*this, p, h, extra);
+  if (v.n == 0) return false;
+  const std::size_t last = v.last, k = v.k;
+  const double z = v.z;
   // Each part: -1 too far (and so is everything past it), 1 within tol, 0 not within.
   const std::size_t top_plane = last + 1;
   auto cap = [&](std::size_t i) {
-    const double dz = std::fabs(z - bottom_of(i));
+    const double dz = std::fabs(z - v.bottom_of(i));
     if (dz > tol) return -1;
     if (i == top_plane && !h.top_cap) return 0;
-    const bool below = i > 0 && in_region(i - 1);
-    const bool above = i <= last && in_region(i);
+    const bool below = i > 0 && v.in_region(i - 1);
+    const bool above = i <= last && v.in_region(i);
     return below != above ? 1 : 0;
   };
   auto wall = [&](std::size_t j) {
-    const double dz = gap(j);
+    const double dz = v.gap(j);
     if (dz > tol) return -1;
     // distance()'s figure for an edge at squared distance e2: sqrt(d² + dz²), d = sqrt(e2).
-    return region_of(j).any_within(q, std::sqrt(tol * tol - dz * dz), [&](double e2) {
+    return v.region_of(j).any_within(v.q, std::sqrt(tol * tol - dz * dz), [&](double e2) {
              const double d = std::sqrt(e2);
              return std::sqrt(d * d + dz * dz) <= tol;
            })

@@ -86,6 +86,9 @@ class LayeredSolid {
   double distance_2d(const Eigen::Vector3d& p, std::size_t k) const;
 
  private:
+  // The stack as one query sees it: the stored layers, `extra` as layer size(), cut to
+  // the horizon; p's slab k (or the nearest one). Shared by distance() and within().
+  struct View;
   double z_platform_ = 0.0;
   std::vector<double> tops_;
   std::vector<RegionIndex> regions_;
