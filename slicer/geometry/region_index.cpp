@@ -151,24 +151,15 @@ double RegionIndex::ring_min(const Eigen::Vector2d& q, int cx, int cy, int ring,
 }
 
 double RegionIndex::boundary_distance(const Eigen::Vector2d& q, double cutoff) const {
-  if (edges_.empty()) return kInf;
-  int x0, y0, x1, y1;
-  cell_of(q - Eigen::Vector2d(cutoff, cutoff), x0, y0);
-  cell_of(q + Eigen::Vector2d(cutoff, cutoff), x1, y1);
   double best2 = cutoff * cutoff;
   bool found = false;
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
-      for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
-        const Edge& e = edges_[items_[k]];
-        const double d2 = point_segment_distance2(q, e.a, e.b, DistanceRounding::via_closest);
-        if (d2 <= best2) {
-          best2 = d2;
-          found = true;
-        }
-      }
+  visit_within(q, cutoff, [&](double d2) {
+    if (d2 <= best2) {
+      best2 = d2;
+      found = true;
     }
+    return false;
+  });
   return found ? std::sqrt(best2) : kInf;
 }
 

@@ -56,6 +56,10 @@ class RegionIndex {
   };
   static bool row_crossing(const Edge& e, double y, double& x);
   void cell_of(const Eigen::Vector2d& q, int& cx, int& cy) const;
+  // visit(squared distance, mm²) for every edge listed in the cells within cutoff of q,
+  // until it returns true (then true).
+  template <class Visit>
+  bool visit_within(const Eigen::Vector2d& q, double cutoff, Visit&& visit) const;
   double ring_min(const Eigen::Vector2d& q, int cx, int cy, int ring, double best2) const;
 
   std::vector<Edge> edges_;
@@ -67,23 +71,27 @@ class RegionIndex {
   std::vector<std::uint8_t> centre_in_;  // inside state of each cell centre
 };
 
-template <class Accept>
-bool RegionIndex::any_within(const Eigen::Vector2d& q, double cutoff, Accept&& accept) const {
+template <class Visit>
+bool RegionIndex::visit_within(const Eigen::Vector2d& q, double cutoff, Visit&& visit) const {
   if (edges_.empty()) return false;
   int x0, y0, x1, y1;
   cell_of(q - Eigen::Vector2d(cutoff, cutoff), x0, y0);
   cell_of(q + Eigen::Vector2d(cutoff, cutoff), x1, y1);
-  const double cut2 = cutoff * cutoff;
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
       for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
         const Edge& e = edges_[items_[k]];
-        const double d2 = point_segment_distance2(q, e.a, e.b, DistanceRounding::via_closest);
-        if (d2 <= cut2 && accept(d2)) return true;
+        if (visit(point_segment_distance2(q, e.a, e.b, DistanceRounding::via_closest))) return true;
       }
     }
   return false;
+}
+
+template <class Accept>
+bool RegionIndex::any_within(const Eigen::Vector2d& q, double cutoff, Accept&& accept) const {
+  const double cut2 = cutoff * cutoff;
+  return visit_within(q, cutoff, [&](double d2) { return d2 <= cut2 && accept(d2); });
 }
 
 }  // namespace cloudrp
