@@ -170,28 +170,20 @@ bool LayeredSolid::within(const Eigen::Vector3d& p, const Horizon& h, double tol
                ? 1
                : 0;
   };
-  for (std::size_t i = k + 1; i-- > 0;)
-    if (const int r = cap(i); r != 0) {
-      if (r > 0) return true;
-      break;
-    }
-  for (std::size_t i = k + 1; i <= top_plane; ++i)
-    if (const int r = cap(i); r != 0) {
-      if (r > 0) return true;
-      break;
-    }
-  if (wall(k) > 0) return true;
-  for (std::size_t j = k; j-- > 0;)
-    if (const int r = wall(j); r != 0) {
-      if (r > 0) return true;
-      break;
-    }
-  for (std::size_t j = k + 1; j <= last; ++j)
-    if (const int r = wall(j); r != 0) {
-      if (r > 0) return true;
-      break;
-    }
-  return false;
+  // Outward from p's slab: parts from..0 (down) or from..to (up), until one is within tol
+  // (true) or too far, and so is every part past it (false).
+  auto down = [](std::size_t from, auto&& part) {
+    for (std::size_t i = from + 1; i-- > 0;)
+      if (const int r = part(i); r != 0) return r > 0;
+    return false;
+  };
+  auto up = [](std::size_t from, std::size_t to, auto&& part) {
+    for (std::size_t i = from; i <= to; ++i)
+      if (const int r = part(i); r != 0) return r > 0;
+    return false;
+  };
+  return down(k, cap) || up(k + 1, top_plane, cap) || wall(k) > 0 || (k > 0 && down(k - 1, wall)) ||
+         up(k + 1, last, wall);
 }
 
 }  // namespace cloudrp
