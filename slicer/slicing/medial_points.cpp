@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cmath>
 #include <limits>
-#include <span>
 
 #include "slicer/geometry/point_grid.h"
 
@@ -59,15 +58,21 @@ bool near_top(const ZSortedCloud& c, std::size_t i, double zt, const HalfSlabPar
   return p.top_is_cap && c.z(i) <= zt && zt - c.z(i) <= p.cap_tol;
 }
 
-// How many of the points in r are flat.
-std::size_t count_flat(std::span<const std::uint8_t> flat, IndexRange r) {
+// How many of the points i in r satisfy pred(i), counted in parallel.
+template <class Pred>
+std::size_t count_in(IndexRange r, Pred pred) {
   return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(r.begin, r.end, 1 << 16), std::size_t{0},
+      tbb::blocked_range<std::size_t>(r.begin, r.end, 1 << 15), std::size_t{0},
       [&](const tbb::blocked_range<std::size_t>& b, std::size_t n) {
-        for (std::size_t i = b.begin(); i < b.end(); ++i) n += flat[i] ? 1 : 0;
+        for (std::size_t i = b.begin(); i < b.end(); ++i) n += pred(i) ? 1 : 0;
         return n;
       },
       [](std::size_t a, std::size_t b) { return a + b; });
+}
+
+// A flat point inside the slab [zb, zt], away from both cap planes (split's test).
+bool flat_inside(const ZSortedCloud& c, std::size_t i, double zb, double zt, const HalfSlabParams& p) {
+  return p.flat[i] && c.z(i) - zb > p.cap_tol && zt - c.z(i) > p.cap_tol;
 }
 
 // Split the slab into halves; flat points go to the cap lists (near a cap plane) or are
@@ -94,7 +99,7 @@ Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
     if (!prm.flat.empty() && prm.flat[i]) {
       if (!in_slab) return;  // a neighbour slab's flat point: none of this layer's business
       out.flat.push_back(i);
-      if (cloud.z(i) - zb > prm.cap_tol && zt - cloud.z(i) > prm.cap_tol) ++out.flat_inside;
+      if (flat_inside(cloud, i, zb, zt, prm)) ++out.flat_inside;
       return;
     }
     if (prm.slope_shift.empty()) {
@@ -112,7 +117,7 @@ Halves split(const ZSortedCloud& cloud, double zb, double zt, bool closed_top,
   // (Counted without the flat points, which are all kept: a slab over a large flat face
   // would otherwise keep a few of its wall points.)
   std::size_t walls = all.size();
-  if (!prm.flat.empty() && prm.max_wall_points > 0) walls = all.size() - count_flat(prm.flat, all);
+  if (!prm.flat.empty() && prm.max_wall_points > 0) walls = all.size() - count_in(all, [&](std::size_t i) { return prm.flat[i] != 0; });
   const std::size_t k = prm.max_wall_points > 0 && walls > prm.max_wall_points
                             ? (walls + prm.max_wall_points - 1) / prm.max_wall_points
                             : 1;
@@ -195,19 +200,11 @@ bool half_slab_bands_hold(const ZSortedCloud& cloud, double zb, double zt, bool 
   // here (most thick slabs of a large part) needs no halves.
   const IndexRange slab = cloud.range(zb, zt, closed_top);
   const std::size_t most_inside = std::max<std::size_t>(4, slab.size() / 500);
-  if (!prm.flat.empty()) {
-    const std::size_t inside = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(slab.begin, slab.end, 1 << 15), std::size_t{0},
-        [&](const tbb::blocked_range<std::size_t>& b, std::size_t n) {
-          for (std::size_t i = b.begin(); i < b.end(); ++i)  // (split's test, exactly)
-            n += prm.flat[i] && cloud.z(i) - zb > prm.cap_tol && zt - cloud.z(i) > prm.cap_tol ? 1 : 0;
-          return n;
-        },
-        [](std::size_t a, std::size_t b) { return a + b; });
-    if (inside > most_inside) return false;
-  }
+  if (!prm.flat.empty() &&
+      count_in(slab, [&](std::size_t i) { return flat_inside(cloud, i, zb, zt, prm); }) > most_inside)
+    return false;
+  // (split's flat_inside is that same count: no need to test it again.)
   Halves h = split(cloud, zb, zt, closed_top, prm);
-  if (h.flat_inside > most_inside) return false;
   if (h.P.empty() && h.Q.empty()) return true;
   if (h.P.empty() || h.Q.empty()) return false;
   const PointGrid gP(h.P, 0.5 * prm.band_tol), gQ(h.Q, 0.5 * prm.band_tol);
