@@ -192,7 +192,8 @@ ScanSurface::Plane ScanSurface::fit(std::size_t i, const std::size_t* idx, const
     const Eigen::Vector3d d = at(j) - c;
     cov += d * d.transpose();
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
   const Eigen::Vector3d ev = es.eigenvalues();  // ascending
   const double sum = ev.sum();
   pl.centre = c;

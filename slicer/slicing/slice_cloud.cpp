@@ -70,13 +70,16 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   res.times.frame_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  // Two independent reads of the kept points, run side by side (each deterministic):
-  // the z order and the near-horizontal surfaces at the scale of ε.
+  // Three independent reads of the kept points, run side by side (each deterministic):
+  // the z order, the near-horizontal surfaces at the scale of ε, and the scanned surface
+  // the judge measures the part against (its k-d tree is built on one thread: beside the
+  // other two it costs little wall time).
   std::optional<ZSortedCloud> sorted_storage;
   std::vector<Eigen::Vector3f> normals;
   std::vector<float> variation, tilt_sd;
   tbb::parallel_invoke([&] { sorted_storage.emplace(res.build_points); },
-                       [&] { normals = surface_normals(res.build_points, params.tol, &variation, &tilt_sd); });
+                       [&] { normals = surface_normals(res.build_points, params.tol, &variation, &tilt_sd); },
+                       [&] { res.scan = std::make_shared<const ScanSurface>(res.build_points, judge_scan_params(params.tol)); });
   const ZSortedCloud& sorted = *sorted_storage;
   // Which surfaces are caps' business. A surface at angle α from the horizontal lays a
   // band of points t / tan α wide into a slab of thickness t. At the thinnest slab that
@@ -127,7 +130,6 @@ SliceResult slice_cloud(const PointCloud& cloud, const SliceParams& params,
   tp.contour.cap_close_cells = std::max(1, static_cast<int>(std::ceil(2.7 * res.spacing / tp.contour.cap_cell)));
   // Part → scan: every candidate's own surface is judged against the scanned surface.
   t0 = std::chrono::steady_clock::now();
-  res.scan = std::make_shared<const ScanSurface>(res.build_points, judge_scan_params(params.tol));
   const ScanSurface& scan = *res.scan;
   // The judge touches nearly every point's plane: fitted all at once, in spatial order.
   scan.fit_all();

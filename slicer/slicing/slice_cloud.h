@@ -56,7 +56,7 @@ struct SliceStageTimes {
   double tree_s = 0;      // the k-d tree over the cloud and the point spacing
   double outliers_s = 0;  // the outlier detection on that tree (and the kept points' spacing)
   double frame_s = 0, sort_s = 0, layers_s = 0, measure_s = 0;
-  double scan_s = 0;  // the scanned-surface model (part -> scan): its tree and every point's plane
+  double scan_s = 0;  // every point's plane of the scanned-surface model (its tree is built in sort_s)
 };
 
 struct SliceResult {

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "slicer/geometry/clean_contours.h"
 #include "slicer/geometry/simplify_loop.h"
 
@@ -47,6 +50,34 @@ Loop2d densified(const Path& p, double spacing) {
   return out;
 }
 
+// Vertex i of the dense loop moved along its normal to where the wall's worst distance
+// to the scan's clean planes, over the heights, is least (or left where it is).
+Eigen::Vector2d centred_vertex(const Loop2d& dense, std::size_t i, double z_bottom, double h,
+                               double inset, int nk, const ScanSurface& scan,
+                               const WallCentringParams& params, std::vector<Term>& terms) {
+  const std::size_t n = dense.size();
+  const Eigen::Vector2d v = dense[i];
+  Eigen::Vector2d chord = dense[(i + 1) % n] - dense[(i + n - 1) % n];
+  if (chord.norm() <= 0) return v;
+  chord.normalize();
+  const Eigen::Vector2d nrm(chord.y(), -chord.x());
+  terms.clear();
+  for (int k = 0; k < nk; ++k) {
+    const double z = z_bottom + inset + (h - 2 * inset) * k / (nk - 1);
+    const ScanSample s = scan.sample({v.x(), v.y(), z});
+    if (s.unscanned || !s.in_plane || s.distance > params.reach) continue;
+    const double ak = nrm.x() * s.normal.x() + nrm.y() * s.normal.y();
+    if (std::fabs(ak) < params.min_slope) continue;
+    terms.push_back({s.signed_distance, ak});
+  }
+  if (terms.size() < 2) return v;
+  // The limit is on the distance's change, not the step's: a slope at angle α from
+  // level has a_k = sin α, and a wall a horizontal h off it lies h·sin α from it.
+  double amin = 1.0;
+  for (const Term& t : terms) amin = std::min(amin, std::fabs(t.a));
+  return v + minimax_shift(terms, params.max_move / amin) * nrm;
+}
+
 }  // namespace
 
 Paths centre_walls(const Paths& region, double z_bottom, double z_top, const ScanSurface& scan,
@@ -59,37 +90,22 @@ Paths centre_walls(const Paths& region, double z_bottom, double z_top, const Sca
   const double inset = std::min(1e-4, 0.01 * h);
   std::vector<Loop2d> loops;
   loops.reserve(region.size());
-  std::vector<Term> terms;
   for (const Path& p : region) {
     if (p.size() < 3) continue;
     // Every part of an edge is wall, not only its ends: the loop is densified first (an
     // edge's middle would otherwise stay where the chord put it), simplified again after.
     const Loop2d dense = densified(p, params.spacing);
     const std::size_t n = dense.size();
-    Loop2d out(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d v = dense[i];
-      out[i] = v;
-      Eigen::Vector2d chord = dense[(i + 1) % n] - dense[(i + n - 1) % n];
-      if (chord.norm() <= 0) continue;
-      chord.normalize();
-      const Eigen::Vector2d nrm(chord.y(), -chord.x());
-      terms.clear();
-      for (int k = 0; k < nk; ++k) {
-        const double z = z_bottom + inset + (h - 2 * inset) * k / (nk - 1);
-        const ScanSample s = scan.sample({v.x(), v.y(), z});
-        if (s.unscanned || !s.in_plane || s.distance > params.reach) continue;
-        const double ak = nrm.x() * s.normal.x() + nrm.y() * s.normal.y();
-        if (std::fabs(ak) < params.min_slope) continue;
-        terms.push_back({s.signed_distance, ak});
-      }
-      if (terms.size() < 2) continue;
-      // The limit is on the distance's change, not the step's: a slope at angle α from
-      // level has a_k = sin α, and a wall a horizontal h off it lies h·sin α from it.
-      double amin = 1.0;
-      for (const Term& t : terms) amin = std::min(amin, std::fabs(t.a));
-      out[i] = v + minimax_shift(terms, params.max_move / amin) * nrm;
-    }
+    Loop2d out(dense);
+    // Each vertex's shift reads only the dense loop and the scan: the vertices are
+    // centred in parallel, each into its own slot (the same loop whatever the threads).
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& b) {
+          std::vector<Term> terms;
+          terms.reserve(static_cast<std::size_t>(nk));
+          for (std::size_t i = b.begin(); i < b.end(); ++i)
+            out[i] = centred_vertex(dense, i, z_bottom, h, inset, nk, scan, params, terms);
+        });
     Loop2d simple = params.simplify_tol > 0 ? simplify_loop(out, params.simplify_tol) : out;
     if (simple.size() >= 3) loops.push_back(std::move(simple));
   }
