@@ -69,10 +69,19 @@ cow="$OUT/cow.ply"
 [ -s "$cow" ] || "$CLOUDRP" synth cow -o "$cow" >/dev/null
 info_s=$( { /usr/bin/time -f "%e" "$CLOUDRP" info "$cow" >/dev/null; } 2>&1 | tail -n 1)
 load_ms=$("$CLOUDRP" info "$cow" --json | /usr/bin/python3 -c 'import json,sys; print(round(json.load(sys.stdin)["load_ms"],1))')
+# The wall time is the median of three runs (the same stack each time): on this shared
+# 2-core machine one run of the same binary on the same file has taken from 12.9 to 16.5 s.
 rc=0
-/usr/bin/time -f "%e %M" -o "$OUT/cow-$METHOD.time" "$CLOUDRP" slice "$cow" -o "$OUT/cow-$METHOD.cli" \
-  --tol 0.7 --min-layer 0.1 --method "$METHOD" --report "$OUT/cow-$METHOD.json" >/dev/null 2>"$OUT/cow-$METHOD.err" || rc=$?
-read -r wall rss_kb < <(tail -n 1 "$OUT/cow-$METHOD.time")  # (time adds a line on a non-zero exit)
+walls=()
+rss_kb=0
+for run in 1 2 3; do
+  /usr/bin/time -f "%e %M" -o "$OUT/cow-$METHOD.time" "$CLOUDRP" slice "$cow" -o "$OUT/cow-$METHOD.cli" \
+    --tol 0.7 --min-layer 0.1 --method "$METHOD" --report "$OUT/cow-$METHOD.json" >/dev/null 2>"$OUT/cow-$METHOD.err" || rc=$?
+  read -r w kb < <(tail -n 1 "$OUT/cow-$METHOD.time")  # (time adds a line on a non-zero exit)
+  walls+=("$w")
+  [ "$kb" -gt "$rss_kb" ] && rss_kb=$kb
+done
+wall=$(printf "%s\n" "${walls[@]}" | sort -n | sed -n 2p)
 read -r layers over err perr pok < <(/usr/bin/python3 -c "import json; t=json.load(open('$OUT/cow-$METHOD.json'))['totals']; print(t['layers'], t['points_over_tol'], round(t['max_err_3d'],4), round(t['part_err_max'],4), int(t['part_to_scan_within_tol']))")
 ratio=$(/usr/bin/python3 -c "print(round($wall/$info_s,1))")
 rss_mb=$((rss_kb / 1024))
@@ -80,5 +89,5 @@ ok=PASS
 /usr/bin/python3 -c "import sys; sys.exit(0 if $wall < 10 and $wall < 20*$info_s and $rss_mb < 2048 and $over == 0 and $pok == 1 and $rc == 0 else 1)" || { ok=FAIL; status=1; }
 echo
 echo "cow 1.1M points, eps 0.7, min 0.1 ($METHOD): $layers layers, scan -> part $err mm ($over points over), part -> scan $perr mm;"
-echo "  slice ${wall} s wall (limit 10 s), info ${info_s} s (load ${load_ms} ms) -> ratio ${ratio} (limit 20); peak ${rss_mb} MB (limit 2048): $ok"
+echo "  slice ${wall} s wall, the median of ${walls[*]} (limit 10 s), info ${info_s} s (load ${load_ms} ms) -> ratio ${ratio} (limit 20); peak ${rss_mb} MB (limit 2048): $ok"
 exit $status
