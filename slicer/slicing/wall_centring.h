@@ -28,7 +28,8 @@
 //
 // Inputs: region (clean contours, coord.h), the slab's planes (mm), the scanned surface.
 // Output: clean contours (clean_contours.h) of the moved region; loops that the moves
-// would fold are cleaned by the union. Deterministic; an approximation (the planes are
+// would fold are cleaned by the union. Deterministic (the vertices are centred in
+// parallel, each from the dense loop alone, into its own slot); an approximation (the planes are
 // least-squares fits of the cloud's neighbourhoods, not the surface itself): the search
 // judges the result, the move only proposes it.
 #pragma once
