@@ -10,7 +10,8 @@
 //   layers (layer_table_json, with each layer's rough_thickness and candidates),
 //   totals (shape_error_totals_json), outliers (outliers_json), unheld_layers,
 //   ansas_fallback_layers, times_s {load, tree_and_spacing, outliers, frame,
-//   sort_and_slope, layers, measure, write, total}.
+//   sort_and_slope (the z order, the normals, the scanned-surface model's tree),
+//   scan_surface (its planes), layers, measure, write, total}.
 // Lengths in mm.
 #pragma once
 
